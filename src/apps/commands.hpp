@@ -1,0 +1,20 @@
+#pragma once
+// Each stage of the study is one subcommand of `polyshear`; this header lets main()
+// register them. A command reports failure by throwing; main() prints one line.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace polyshear::apps {
+
+// What every command needs from the process: its command line, for provenance.
+struct Invocation {
+  std::string command_line;
+};
+
+void add_shapes_command(CLI::App& app, const Invocation& invocation);
+void add_inspect_command(CLI::App& app);
+
+// --provenance-config: validated JSON text (the study config the stage runs under)
+void add_provenance_config_option(CLI::App& command, std::string& config_json);
+
+}  // namespace polyshear::apps

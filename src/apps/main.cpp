@@ -1,0 +1,35 @@
+// polyshear: one program, one subcommand per stage of the study.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "apps/commands.hpp"
+#include "io/provenance.hpp"
+#include "polyshear/version.hpp"
+
+int main(int argc, char** argv) {
+  // logs go to stderr so that stdout stays machine-readable (--json outputs)
+  spdlog::set_default_logger(spdlog::stderr_color_mt("polyshear"));
+  spdlog::set_pattern("[%H:%M:%S] %v");
+
+  polyshear::apps::Invocation invocation{polyshear::command_line(argc, argv)};
+  CLI::App app{"polyshear: contact dynamics of polyhedral and spherical packings, and the study of\n"
+               "Azema, Radjai & Saussine (2009). One subcommand per stage; `polyshear CMD --help`."};
+  app.set_version_flag("--version", std::string(polyshear::build_info::program_version) + " (git " +
+                                        polyshear::build_info::git_commit + ")");
+  app.require_subcommand(1);
+  polyshear::apps::add_shapes_command(app, invocation);
+  polyshear::apps::add_inspect_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "polyshear: error: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,92 @@
+"""Validates a study config against the JSON schema with one clear line per problem.
+
+Each line names the key (dotted path), the value found, and what is allowed, with the
+key's description from the schema, so a typo or an out-of-range value is fixed at once.
+"""
+import difflib
+
+import jsonschema
+import yaml
+
+
+class ConfigError(ValueError):
+    pass
+
+
+def _schema_at(schema, path):
+    node = schema
+    for key in path:
+        if isinstance(key, int):
+            node = node.get("items", {})
+        else:
+            node = node.get("properties", {}).get(key, {})
+    return node
+
+
+def _describe(error, schema):
+    path = list(error.absolute_path)
+    key = ".".join(str(part) for part in path) or "(top level)"
+    node = _schema_at(schema, path)
+    about = node.get("description") or _schema_at(schema, path[:-1]).get("description", "")
+    about = f" ({about.strip()})" if about else ""
+    rule, limit = error.validator, error.validator_value
+    value = error.instance
+    if rule == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        unknown = sorted(set(value) - set(allowed))
+        hints = []
+        for name in unknown:
+            close = difflib.get_close_matches(name, allowed, n=1)
+            hints.append(f"'{name}'" + (f" (did you mean '{close[0]}'?)" if close else ""))
+        where = f"in '{key}'" if path else "at the top level"
+        return f"unknown key {', '.join(hints)} {where}; allowed keys: {', '.join(allowed)}"
+    if rule == "required":
+        return f"{error.message} ({key})"
+    messages = {
+        "minimum": f"must be >= {limit}",
+        "maximum": f"must be <= {limit}",
+        "exclusiveMinimum": f"must be > {limit}",
+        "exclusiveMaximum": f"must be < {limit}",
+        "type": f"must be of type {limit}",
+        "enum": f"must be one of {limit}",
+        "minItems": f"must have at least {limit} items",
+        "maxItems": f"must have at most {limit} items",
+        "pattern": f"must match {limit}",
+        "minLength": f"must have at least {limit} characters",
+    }
+    rule_text = messages.get(rule, error.message)
+    return f"{key} = {value!r}: {rule_text}{about}"
+
+
+def _cross_checks(config):
+    """Constraints between keys, which the schema cannot express."""
+    problems = []
+    shapes = config.get("shapes", {})
+    low, high = shapes.get("min_vertices", 8), shapes.get("max_vertices", 37)
+    mean = shapes.get("mean_vertices", 19.5)
+    if isinstance(low, int) and isinstance(high, int) and low > high:
+        problems.append(f"shapes.min_vertices = {low} exceeds shapes.max_vertices = {high}")
+    elif isinstance(mean, (int, float)) and not low <= mean <= high:
+        problems.append(f"shapes.mean_vertices = {mean}: must lie in [{low}, {high}] (min_vertices..max_vertices)")
+    for name in ("elongation", "flatness"):
+        bounds = shapes.get(name)
+        if isinstance(bounds, list) and len(bounds) == 2 and all(isinstance(b, (int, float)) for b in bounds):
+            if bounds[0] > bounds[1]:
+                problems.append(f"shapes.{name} = {bounds}: [min, max] with min <= max")
+    return problems
+
+
+def config_problems(config, schema_path):
+    with open(schema_path) as handle:
+        schema = yaml.safe_load(handle)
+    validator = jsonschema.Draft7Validator(schema)
+    problems = [_describe(e, schema) for e in sorted(validator.iter_errors(config), key=lambda e: list(e.path))]
+    if not problems:
+        problems = _cross_checks(config)
+    return problems
+
+
+def check_config(config, schema_path):
+    problems = config_problems(config, schema_path)
+    if problems:
+        raise ConfigError("invalid config:\n  " + "\n  ".join(problems))

@@ -1,0 +1,87 @@
+"""Figure 2: a gallery of library grains, shaded in 3-D, from the shape library file."""
+import argparse
+import sys
+from pathlib import Path
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outputs import provenance_of_h5, save_figure  # noqa: E402
+
+LIGHT = np.array([0.4, -0.5, 0.77])
+BASE_COLOUR = np.array([0.62, 0.58, 0.52])  # ballast grey
+
+
+def read_library(path):
+    provenance = provenance_of_h5(path)
+    with h5py.File(path, "r") as handle:
+        if handle.attrs["polyshear_kind"] != "shape-library":
+            raise SystemExit(f"error: {path}: not a shape library")
+        group = handle["shapes"]
+        vertices, faces = group["vertices"][()], group["faces"][()]
+        vertex_offset, face_offset = group["vertex_offset"][()], group["face_offset"][()]
+    shapes = [
+        (vertices[vertex_offset[i]:vertex_offset[i + 1]], faces[face_offset[i]:face_offset[i + 1]])
+        for i in range(len(vertex_offset) - 1)
+    ]
+    return shapes, provenance
+
+
+def shaded_colours(triangles):
+    """Lambert shading of each face for a fixed light, plus an ambient term."""
+    normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    light = LIGHT / np.linalg.norm(LIGHT)
+    intensity = 0.35 + 0.65 * np.clip(normals @ light, 0, 1)
+    return np.clip(intensity[:, None] * BASE_COLOUR, 0, 1)
+
+
+def draw_grain(axes, vertices, faces):
+    triangles = vertices[faces]
+    collection = Poly3DCollection(triangles, facecolors=shaded_colours(triangles), edgecolors=(0.2, 0.2, 0.2, 0.5),
+                                  linewidths=0.3)
+    axes.add_collection3d(collection)
+    axes.set_xlim(-0.5, 0.5)
+    axes.set_ylim(-0.5, 0.5)
+    axes.set_zlim(-0.5, 0.5)
+    axes.set_box_aspect((1, 1, 1))
+    axes.view_init(elev=25, azim=-60)
+    axes.set_axis_off()
+    axes.set_title(f"{len(vertices)} vertices, {len(faces)} faces", fontsize=7)
+
+
+def gallery(shapes, count):
+    picks = np.unique(np.linspace(0, len(shapes) - 1, min(count, len(shapes))).astype(int))
+    columns = min(4, len(picks))
+    rows = int(np.ceil(len(picks) / columns))
+    figure = plt.figure(figsize=(2.0 * columns, 2.0 * rows))
+    for slot, index in enumerate(picks):
+        axes = figure.add_subplot(rows, columns, slot + 1, projection="3d")
+        draw_grain(axes, *shapes[index])
+    figure.suptitle("Examples of generated polyhedra (d = 1)", fontsize=9)
+    figure.tight_layout()
+    return figure
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("library", help="shape library (HDF5) written by `polyshear shapes`")
+    parser.add_argument("--count", type=int, default=12, help="grains to show")
+    parser.add_argument("--dpi", type=int, default=200)
+    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    args = parser.parse_args(argv)
+    if args.count < 1:
+        parser.error("--count must be >= 1")
+    shapes, provenance = read_library(args.library)
+    figure = gallery(shapes, args.count)
+    save_figure(figure, args.output, provenance, args.dpi)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,62 @@
+"""The shape library's distributions: vertex and face counts, elongation, flatness, sphericity."""
+import argparse
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outputs import provenance_of_csv, save_figure  # noqa: E402
+from shape_statistics import read_shapes  # noqa: E402
+
+
+def count_histogram(axes, values, label, paper_range):
+    edges = np.arange(values.min() - 0.5, values.max() + 1.5)
+    axes.hist(values, bins=edges, color="0.55", edgecolor="0.25", linewidth=0.4)
+    axes.axvline(values.mean(), color="C3", label=f"mean {values.mean():.1f}")
+    for bound in paper_range:
+        axes.axvline(bound, color="C0", linestyle=":", linewidth=0.8)
+    axes.set_xlabel(label)
+    axes.set_ylabel("shapes")
+    axes.legend(fontsize=7)
+
+
+def ratio_histogram(axes, values, label):
+    axes.hist(values, bins=20, color="0.55", edgecolor="0.25", linewidth=0.4)
+    axes.axvline(values.mean(), color="C3", label=f"mean {values.mean():.2f}")
+    axes.set_xlabel(label)
+    axes.set_ylabel("shapes")
+    axes.legend(fontsize=7)
+
+
+def library_figure(table):
+    figure, axes = plt.subplots(2, 3, figsize=(10, 6))
+    count_histogram(axes[0, 0], table["vertices"], "vertices per shape", (8, 37))
+    count_histogram(axes[0, 1], table["faces"], "faces per shape", (12, 70))
+    ratio_histogram(axes[0, 2], table["sphericity"], "sphericity (Wadell)")
+    ratio_histogram(axes[1, 0], table["elongation"], "elongation b/a")
+    ratio_histogram(axes[1, 1], table["flatness"], "flatness c/b")
+    axes[1, 2].scatter(table["elongation"], table["flatness"], s=4, color="0.3")
+    axes[1, 2].set_xlabel("elongation b/a")
+    axes[1, 2].set_ylabel("flatness c/b")
+    figure.suptitle(f"Shape library: {len(table)} convex polyhedra (dotted: the paper's ranges)", fontsize=10)
+    figure.tight_layout()
+    return figure
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("shapes_csv", help="per-shape table written by `polyshear shapes --stats`")
+    parser.add_argument("--dpi", type=int, default=200)
+    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    args = parser.parse_args(argv)
+    table = read_shapes(args.shapes_csv)
+    save_figure(library_figure(table), args.output, provenance_of_csv(args.shapes_csv), args.dpi)
+
+
+if __name__ == "__main__":
+    main()
