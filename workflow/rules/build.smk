@@ -13,6 +13,8 @@ rule build:
     benchmark:
         f"{BENCHMARKS}/build.tsv"
     threads: workflow.cores
+    conda:
+        "../envs/polyshear.yaml"
     shell:
         "(cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release"
         " && cmake --build build --target polyshear -j {threads}"

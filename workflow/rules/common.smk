@@ -1,5 +1,7 @@
 # Config validation, paths and the program, shared by every rule file.
+import glob
 import json
+import os
 import shlex
 import sys
 
@@ -19,8 +21,22 @@ RESULTS = f"results/{STUDY}"
 LOGS = f"{RESULTS}/logs"
 BENCHMARKS = f"{RESULTS}/benchmarks"
 POLYSHEAR = "build/polyshear"
-PYTHON = "/usr/bin/python3"
-SCRIPTS = "workflow/scripts"
-# the whole resolved config, recorded in every output; it is not a rule param, so
-# changing one stage's knob reruns only the rules whose params change
-PROVENANCE_CONFIG = shlex.quote(json.dumps(config, sort_keys=True))
+SHAPES = config["shapes"]
+
+# the whole resolved config, recorded by the program in every output it writes; it
+# travels in the environment, not as a rule param, so that changing one stage's knob
+# reruns only the rules whose own params change
+os.environ.update(POLYSHEAR_PROVENANCE_CONFIG=json.dumps(config, sort_keys=True))
+
+
+def shapes_source_flags(wildcards):
+    if SHAPES["import"]:
+        return "--import " + " ".join(shlex.quote(path) for path in SHAPES["import"])
+    return (
+        f"--count {SHAPES['count']} --seed {config['seed']}"
+        f" --min-vertices {SHAPES['min_vertices']} --max-vertices {SHAPES['max_vertices']}"
+        f" --mean-vertices {SHAPES['mean_vertices']}"
+        f" --elongation {SHAPES['elongation'][0]} {SHAPES['elongation'][1]}"
+        f" --flatness {SHAPES['flatness'][0]} {SHAPES['flatness'][1]}"
+        f" --jitter {SHAPES['radial_jitter']} --min-face-angle {SHAPES['min_face_angle_deg']}"
+    )

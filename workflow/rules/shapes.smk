@@ -1,21 +1,5 @@
 # Stage 1: the shape library, its statistics table and figures (paper figure 2).
 
-SHAPES = config["shapes"]
-
-
-def shapes_source_flags(wildcards):
-    if SHAPES["import"]:
-        return "--import " + " ".join(shlex.quote(path) for path in SHAPES["import"])
-    return (
-        f"--count {SHAPES['count']} --seed {config['seed']}"
-        f" --min-vertices {SHAPES['min_vertices']} --max-vertices {SHAPES['max_vertices']}"
-        f" --mean-vertices {SHAPES['mean_vertices']}"
-        f" --elongation {SHAPES['elongation'][0]} {SHAPES['elongation'][1]}"
-        f" --flatness {SHAPES['flatness'][0]} {SHAPES['flatness'][1]}"
-        f" --jitter {SHAPES['radial_jitter']} --min-face-angle {SHAPES['min_face_angle_deg']}"
-    )
-
-
 rule shapes:
     input:
         program=POLYSHEAR,
@@ -30,10 +14,12 @@ rule shapes:
     benchmark:
         f"{BENCHMARKS}/shapes.tsv"
     threads: config["threads"]
+    conda:
+        "../envs/polyshear.yaml"
     shell:
         "{input.program} shapes {params.source} --threads {threads}"
         " -o {output.library} --stats {output.stats}"
-        " --provenance-config {PROVENANCE_CONFIG} > {log} 2>&1"
+        " > {log} 2>&1"
 
 
 rule shape_statistics:
@@ -47,9 +33,10 @@ rule shape_statistics:
     benchmark:
         f"{BENCHMARKS}/shape_statistics.tsv"
     threads: 1
-    shell:
-        "{PYTHON} {SCRIPTS}/shape_statistics.py {input}"
-        " --summary {output.summary} --histograms {output.histograms} > {log} 2>&1"
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/shape_statistics.py"
 
 
 rule fig02:
@@ -59,16 +46,17 @@ rule fig02:
         png=f"{RESULTS}/figures/fig02.png",
         pdf=f"{RESULTS}/figures/fig02.pdf",
     params:
-        count=config["figures"]["gallery_shapes"],
+        grains=config["figures"]["gallery_shapes"],
         dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/fig02.log",
     benchmark:
         f"{BENCHMARKS}/fig02.tsv"
     threads: 1
-    shell:
-        "{PYTHON} {SCRIPTS}/fig02_gallery.py {input} --count {params.count} --dpi {params.dpi}"
-        " --output {output.png} --output {output.pdf} > {log} 2>&1"
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig02_gallery.py"
 
 
 rule shape_library_figure:
@@ -84,9 +72,10 @@ rule shape_library_figure:
     benchmark:
         f"{BENCHMARKS}/shape_library_figure.tsv"
     threads: 1
-    shell:
-        "{PYTHON} {SCRIPTS}/shape_library_figure.py {input} --dpi {params.dpi}"
-        " --output {output.png} --output {output.pdf} > {log} 2>&1"
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/shape_library_figure.py"
 
 
 rule shapes_all:

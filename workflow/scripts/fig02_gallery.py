@@ -3,7 +3,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -12,7 +11,7 @@ import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_h5, save_figure  # noqa: E402
+from outputs import open_polyshear_h5, provenance_of_h5, run, save_figure  # noqa: E402
 
 LIGHT = np.array([0.4, -0.5, 0.77])
 BASE_COLOUR = np.array([0.62, 0.58, 0.52])  # ballast grey
@@ -20,9 +19,7 @@ BASE_COLOUR = np.array([0.62, 0.58, 0.52])  # ballast grey
 
 def read_library(path):
     provenance = provenance_of_h5(path)
-    with h5py.File(path, "r") as handle:
-        if handle.attrs["polyshear_kind"] != "shape-library":
-            raise SystemExit(f"error: {path}: not a shape library")
+    with open_polyshear_h5(path, "shape-library") as handle:
         group = handle["shapes"]
         vertices, faces = group["vertices"][()], group["faces"][()]
         vertex_offset, face_offset = group["vertex_offset"][()], group["face_offset"][()]
@@ -83,5 +80,10 @@ def main(argv=None):
     save_figure(figure, args.output, provenance, args.dpi)
 
 
+def from_snakemake(rule):
+    return [rule.input[0], "--count", rule.params.grains, "--dpi", rule.params.dpi,
+            "--output", rule.output.png, "--output", rule.output.pdf]
+
+
 if __name__ == "__main__":
-    main()
+    run(main, from_snakemake, globals())

@@ -1,9 +1,33 @@
 """What every figure and table script shares: provenance in, atomic files out."""
+import contextlib
 import json
 import os
+import sys
 from pathlib import Path
 
 import h5py
+
+
+def text(value):
+    """An HDF5 string attribute as str (h5py gives bytes for fixed-length strings)."""
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def open_polyshear_h5(path, kind):
+    """Opens a polyshear HDF5 file of the given kind, or stops with a one-line error."""
+    path = Path(path)
+    if not path.is_file():
+        raise SystemExit(f"error: {path}: no such file")
+    try:
+        handle = h5py.File(path, "r")
+    except OSError as error:
+        raise SystemExit(f"error: {path}: not a readable HDF5 file ({error})")
+    found = text(handle.attrs.get("polyshear_kind", b""))
+    if found != kind:
+        handle.close()
+        what = f"a '{found}' file" if found else "not a polyshear file"
+        raise SystemExit(f"error: {path}: {what}, expected a '{kind}' file")
+    return handle
 
 
 def provenance_of_h5(path):
@@ -19,7 +43,7 @@ def provenance_of_h5(path):
             attrs = dict(group.attrs) if group is not None else {}
     except OSError as error:
         raise SystemExit(f"error: {path}: not a readable HDF5 file ({error})")
-    return {key: (value.decode() if isinstance(value, bytes) else str(value)) for key, value in attrs.items()}
+    return {key: text(value) for key, value in attrs.items()}
 
 
 def provenance_of_csv(path):
@@ -71,3 +95,18 @@ def save_figure(figure, paths, provenance, dpi):
         temporary = _temporary(path)
         figure.savefig(temporary, format=suffix, dpi=dpi, metadata=metadata)
         os.replace(temporary, path)
+
+
+def run(main, arguments_from_snakemake, namespace):
+    """Runs a script's main() from the command line, or from Snakemake's `script:`
+    directive (argv built from the rule, output logged to the rule's log)."""
+    rule = namespace.get("snakemake")
+    if rule is None:
+        return main()
+    with open(rule.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        try:
+            return main([str(argument) for argument in arguments_from_snakemake(rule)])
+        except SystemExit as stop:
+            if stop.code not in (None, 0):
+                print(stop.code, file=sys.stderr)
+            raise

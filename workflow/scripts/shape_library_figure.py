@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, save_figure  # noqa: E402
+from outputs import provenance_of_csv, run, save_figure  # noqa: E402
 from shape_statistics import read_shapes  # noqa: E402
 
 
@@ -58,5 +58,9 @@ def main(argv=None):
     save_figure(library_figure(table), args.output, provenance_of_csv(args.shapes_csv), args.dpi)
 
 
+def from_snakemake(rule):
+    return [rule.input[0], "--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+
+
 if __name__ == "__main__":
-    main()
+    run(main, from_snakemake, globals())

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import csv_comment, provenance_of_csv, write_text  # noqa: E402
+from outputs import csv_comment, provenance_of_csv, run, write_text  # noqa: E402
 
 QUANTITIES = ["vertices", "faces", "edges", "elongation", "flatness", "sphericity", "volume", "surface_area"]
 COUNTS = {"vertices", "faces", "edges"}
@@ -64,5 +64,9 @@ def main(argv=None):
     print(summary(table).to_string(index=False))
 
 
+def from_snakemake(rule):
+    return [rule.input[0], "--summary", rule.output.summary, "--histograms", rule.output.histograms]
+
+
 if __name__ == "__main__":
-    main()
+    run(main, from_snakemake, globals())

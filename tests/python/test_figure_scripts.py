@@ -1,0 +1,74 @@
+"""The figure and table scripts on small inputs with known answers."""
+import json
+
+import pandas as pd
+import pytest
+from PIL import Image
+
+import fig02_gallery
+import shape_library_figure
+import shape_statistics
+
+HEADER = "# polyshear 0.1.0 (git abc)\n# seed: 4\n"
+
+
+def synthetic_table(path):
+    table = pd.DataFrame({
+        "shape": [0, 1, 2, 3],
+        "vertices": [8, 10, 10, 12],
+        "faces": [12, 16, 16, 20],
+        "edges": [18, 24, 24, 30],
+        "volume": [0.1, 0.2, 0.3, 0.4],
+        "surface_area": [1.0, 1.1, 1.2, 1.3],
+        "elongation": [0.6, 0.7, 0.8, 0.9],
+        "flatness": [0.9, 0.8, 0.7, 0.6],
+        "sphericity": [0.8, 0.85, 0.9, 0.95],
+    })
+    path.write_text(HEADER + table.to_csv(index=False))
+    return table
+
+
+def test_statistics_of_a_known_table(tmp_path):
+    synthetic_table(tmp_path / "shapes.csv")
+    shape_statistics.main([str(tmp_path / "shapes.csv"), "--summary", str(tmp_path / "sum.csv"),
+                           "--histograms", str(tmp_path / "hist.csv")])
+    summary = pd.read_csv(tmp_path / "sum.csv", comment="#").set_index("quantity")
+    assert summary.loc["vertices", "mean"] == 10
+    assert summary.loc["vertices", "min"] == 8 and summary.loc["vertices", "max"] == 12
+    assert summary.loc["elongation", "mean"] == pytest.approx(0.75)
+    histograms = pd.read_csv(tmp_path / "hist.csv", comment="#")
+    assert (histograms.groupby("quantity")["count"].sum() == 4).all()
+    vertices = histograms[histograms.quantity == "vertices"].set_index("bin_low")["count"]
+    assert vertices[9.5] == 2  # the two 10-vertex shapes share one integer bin
+    assert "# seed: 4" in (tmp_path / "sum.csv").read_text()
+
+
+def test_statistics_refuses_a_table_without_the_columns(tmp_path):
+    (tmp_path / "bad.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(SystemExit, match="missing columns"):
+        shape_statistics.main([str(tmp_path / "bad.csv"), "--summary", "x", "--histograms", "y"])
+
+
+def test_library_figure_is_written_with_provenance(tmp_path):
+    synthetic_table(tmp_path / "shapes.csv")
+    png, pdf = tmp_path / "lib.png", tmp_path / "lib.pdf"
+    shape_library_figure.main([str(tmp_path / "shapes.csv"), "--dpi", "60", "--output", str(png), "--output", str(pdf)])
+    assert json.loads(Image.open(png).text["Description"])["seed"] == "4"
+    assert pdf.read_bytes().startswith(b"%PDF")
+
+
+def test_gallery_renders_a_generated_library(polyshear, tmp_path):
+    polyshear("shapes", "--count", 5, "--seed", 2, "-o", tmp_path / "s.h5")
+    png, pdf = tmp_path / "fig02.png", tmp_path / "fig02.pdf"
+    fig02_gallery.main([str(tmp_path / "s.h5"), "--count", "4", "--dpi", "60", "--output", str(png),
+                        "--output", str(pdf)])
+    image = Image.open(png)
+    assert image.size[0] > 100 and json.loads(image.text["Description"])["seed"] == "2"
+    assert pdf.read_bytes().startswith(b"%PDF")
+    assert not list(tmp_path.glob(".*tmp*")), "temporary files left behind"
+
+
+def test_gallery_refuses_a_file_of_another_kind(tmp_path):
+    (tmp_path / "x.h5").write_bytes(b"not hdf5")
+    with pytest.raises(SystemExit, match="x.h5"):
+        fig02_gallery.main([str(tmp_path / "x.h5"), "--output", str(tmp_path / "f.png")])
