@@ -73,7 +73,7 @@ polyshear_room(shape   DIRS math shape                 DEPS CGAL::CGAL)
 polyshear_room(engine  DIRS collide solve scene        DEPS OpenMP::OpenMP_CXX)
 polyshear_room(io      DIRS io                         DEPS polyshear_shape polyshear_hdf5
                                                             nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog)
-polyshear_room(analyze DIRS analyze                    DEPS polyshear_engine)
+polyshear_room(analyze DIRS analyze                    DEPS)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(polyshear ${APP_SOURCES})
