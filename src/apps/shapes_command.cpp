@@ -4,7 +4,6 @@
 #include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <omp.h>
 
 #include "apps/commands.hpp"
 #include "io/shape_library_file.hpp"
@@ -20,7 +19,6 @@ struct ShapesOptions {
   std::string output;
   std::string stats;
   std::vector<std::string> imports;
-  int threads = 1;
   ShapeGeneratorParams generator;
   std::string config = "{}";
 };
@@ -70,7 +68,6 @@ void check_generator(const ShapeGeneratorParams& p) {
 
 void run_shapes(const ShapesOptions& options, const Invocation& invocation) {
   check_generator(options.generator);
-  omp_set_num_threads(options.threads);
   auto start = std::chrono::steady_clock::now();
   auto library = options.imports.empty() ? generated_library(options) : import_library(options.imports);
   library.generator = generator_description(options).dump();
@@ -95,7 +92,6 @@ void add_shapes_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--import", options->imports, "mesh files (OFF, OBJ, STL, PLY), one grain each")
       ->check(CLI::ExistingFile)
       ->excludes(count);
-  command->add_option("--threads,-j", options->threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
   auto& p = options->generator;
   command->add_option("--min-vertices", p.min_vertices, "fewest vertices of a shape")
       ->check(CLI::Range(4, 1000))

@@ -21,15 +21,6 @@ def test_other_seed_gives_another_library(polyshear, tmp_path):
     assert make_library(polyshear, tmp_path / "a", 3) != make_library(polyshear, tmp_path / "b", 4)
 
 
-def test_thread_count_does_not_change_the_library(polyshear, tmp_path):
-    for threads, name in ((1, "one.h5"), (2, "two.h5")):
-        polyshear("shapes", "--count", 40, "--seed", 5, "--threads", threads, "-o", name, "--stats", name + ".csv",
-                  cwd=tmp_path)
-    one = pd.read_csv(tmp_path / "one.h5.csv", comment="#")
-    two = pd.read_csv(tmp_path / "two.h5.csv", comment="#")
-    pd.testing.assert_frame_equal(one, two)
-
-
 def test_paper_library_meets_the_paper_counts(polyshear, tmp_path):
     polyshear("shapes", "--count", 1000, "--seed", 1, "-o", tmp_path / "s.h5", "--stats", tmp_path / "s.csv")
     table = pd.read_csv(tmp_path / "s.csv", comment="#")

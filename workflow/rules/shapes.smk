@@ -13,11 +13,11 @@ rule shapes:
         f"{LOGS}/shapes.log",
     benchmark:
         f"{BENCHMARKS}/shapes.tsv"
-    threads: config["threads"]
+    threads: 1  # generation takes well under a second per 1000 shapes
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} shapes {params.source} --threads {threads}"
+        "{input.program} shapes {params.source}"
         " -o {output.library} --stats {output.stats}"
         " > {log} 2>&1"
 
