@@ -1,15 +1,22 @@
 # polyshear: the study of Azema, Radjai & Saussine (2009) from one config.
 #   snakemake -c all                                # default study, config/config.yaml
 #   snakemake -c all --configfile config/smoke.yaml # any other config
-configfile: "config/config.yaml"
+# config/config.yaml unless --configfile names another; never a merge of the two, so
+# a study is exactly what its one file says (plus the schema's defaults)
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
+
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/build.smk"
 include: "workflow/rules/shapes.smk"
+include: "workflow/rules/protocol.smk"
 
 
 rule all:
     input:
         rules.shapes_all.input,
+        rules.protocol_all.input,
     default_target: True

@@ -21,7 +21,11 @@ int main(int argc, char** argv) {
                                         polyshear::build_info::git_commit + ")");
   app.require_subcommand(1);
   polyshear::apps::add_shapes_command(app, invocation);
+  polyshear::apps::add_deposit_command(app, invocation);
+  polyshear::apps::add_compress_command(app, invocation);
+  polyshear::apps::add_shear_command(app, invocation);
   polyshear::apps::add_inspect_command(app);
+  polyshear::apps::add_fclib_command(app);
 
   try {
     app.parse(argc, argv);

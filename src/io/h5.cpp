@@ -212,13 +212,17 @@ File File::create(const std::filesystem::path& path, const std::string& kind) {
   return file;
 }
 
-File File::open_any(const std::filesystem::path& path) {
+File File::open_foreign(const std::filesystem::path& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) throw Error(path.string() + ": no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path.string() + ": not an HDF5 file");
   Handle handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (handle.id() < 0) throw Error(path.string() + ": HDF5 file is truncated or damaged");
-  File file(std::move(handle), path, {});
+  return File(std::move(handle), path, {});
+}
+
+File File::open_any(const std::filesystem::path& path) {
+  File file = open_foreign(path);
   if (!file.root().has_attribute("polyshear_kind"))
     throw Error(path.string() + ": not a polyshear file (no 'polyshear_kind' attribute)");
   return file;

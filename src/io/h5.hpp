@@ -90,6 +90,8 @@ class File {
   static File open(const std::filesystem::path& path, const std::string& expected_kind);
   // Opens any polyshear file, whatever its kind.
   static File open_any(const std::filesystem::path& path);
+  // Opens an HDF5 file written by another program (no kind attribute expected).
+  static File open_foreign(const std::filesystem::path& path);
 
   File(File&& other) noexcept;
   File& operator=(File&& other) = delete;

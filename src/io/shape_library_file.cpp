@@ -151,7 +151,7 @@ ShapeLibrary read_shape_library(const std::filesystem::path& path) {
 
 std::string shape_statistics_csv(const ShapeLibrary& library, const Provenance& provenance) {
   std::ostringstream csv;
-  csv.precision(10);
+  csv.precision(17);  // round-trips a double
   csv << provenance_comment(provenance);
   csv << "shape,vertices,faces,edges,volume,surface_area,elongation,flatness,sphericity,I1,I2,I3,source\n";
   for (std::size_t i = 0; i < library.shapes.size(); ++i) {

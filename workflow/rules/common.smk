@@ -22,6 +22,12 @@ LOGS = f"{RESULTS}/logs"
 BENCHMARKS = f"{RESULTS}/benchmarks"
 POLYSHEAR = "build/polyshear"
 SHAPES = config["shapes"]
+# the samples this build can run: S2 (spheres); S1 needs polyhedra in the engine
+SAMPLES = ["S2"]
+
+
+wildcard_constraints:
+    sample="|".join(SAMPLES),
 
 # the whole resolved config, recorded by the program in every output it writes; it
 # travels in the environment, not as a rule param, so that changing one stage's knob
@@ -39,4 +45,45 @@ def shapes_source_flags(wildcards):
         f" --elongation {SHAPES['elongation'][0]} {SHAPES['elongation'][1]}"
         f" --flatness {SHAPES['flatness'][0]} {SHAPES['flatness'][1]}"
         f" --jitter {SHAPES['radial_jitter']} --min-face-angle {SHAPES['min_face_angle_deg']}"
+    )
+
+
+def physics_flags(wildcards):
+    physics = config["physics"]
+    return (
+        f"--friction {physics['friction']} --wall-friction {physics['wall_friction']}"
+        f" --restitution {physics['restitution']} --dt {physics['dt']} --theta {physics['theta']}"
+        f" --tolerance {physics['tolerance']} --max-sweeps {physics['max_sweeps']}"
+        f" --gravity {physics['gravity']} --confining {physics['confining']}"
+    )
+
+
+def deposit_flags(wildcards):
+    deposit = config["deposit"]
+    sample = config["samples"][wildcards.sample]
+    return (
+        f"--particles {sample['particles']} --seed {config['seed']}"
+        f" --diameters {' '.join(map(str, deposit['diameters']))}"
+        f" --fractions {' '.join(map(str, deposit['fractions']))}"
+        f" --density {deposit['density']} --initial-solid-fraction {deposit['initial_solid_fraction']}"
+        f" --target-solid-fraction {deposit['target_solid_fraction']}"
+        f" --aspect-ratio {deposit['aspect_ratio']} --wall-mass-factor {deposit['wall_mass_factor']}"
+    )
+
+
+def compress_flags(wildcards):
+    compress = config["compress"]
+    return physics_flags(wildcards) + (
+        f" --kinetic-tolerance {compress['kinetic_tolerance']}"
+        f" --stress-tolerance {compress['stress_tolerance']}"
+        f" --quiet-time {compress['quiet_time']} --max-time {compress['max_time']}"
+    )
+
+
+def shear_flags(wildcards):
+    shear = config["shear"]
+    return physics_flags(wildcards) + (
+        f" --velocity {shear['velocity']} --max-strain {shear['max_strain']}"
+        f" --snapshots {' '.join(map(str, shear['snapshots']))}"
+        f" --series-every {shear['series_every']} --checkpoint-every {shear['checkpoint_every']}"
     )

@@ -83,6 +83,197 @@ properties:
         items: {type: string, minLength: 1}
         default: []
         description: mesh files (OFF, OBJ, STL, PLY) of scanned grains; when given they replace generation
+  samples:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the samples to prepare and shear (S1 polyhedra arrive with the polyhedra engine)
+    properties:
+      S2:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: the sphere sample
+        properties:
+          particles:
+            type: integer
+            minimum: 10
+            maximum: 10000000
+            default: 2000
+            description: number of spheres (paper 19 998)
+  deposit:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the loose random placement before compression
+    properties:
+      diameters:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 100}
+        minItems: 1
+        default: [0.025, 0.0375, 0.05]
+        description: diameters of the size classes in m (paper 2.5, 3.75, 5 cm)
+      fractions:
+        type: array
+        items: {type: number, minimum: 0, maximum: 1}
+        minItems: 1
+        default: [0.50, 0.34, 0.16]
+        description: number fraction of each size class, summing to 1 (paper 50/34/16 %)
+      density:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 2700
+        description: particle density in kg/m^3 (the study is quasistatic; recorded)
+      initial_solid_fraction:
+        type: number
+        minimum: 0.01
+        maximum: 0.5
+        default: 0.25
+        description: solid fraction of the deposit (well below the compressed ~0.6)
+      target_solid_fraction:
+        type: number
+        minimum: 0.3
+        maximum: 0.74
+        default: 0.6
+        description: solid fraction expected after compression; sizes the box
+      aspect_ratio:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 2
+        description: H/L after compression (paper 2)
+      wall_mass_factor:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 1
+        description: wall mass in units of one layer of particles over its face (mean mass x area / mean d^2)
+  physics:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: contact laws and time stepping shared by compression and shear
+    properties:
+      friction:
+        type: number
+        minimum: 0
+        maximum: 1.0e+6
+        default: 0.5
+        description: particle-particle friction coefficient (paper 0.5)
+      wall_friction:
+        type: number
+        minimum: 0
+        maximum: 1.0e+6
+        default: 0
+        description: particle-wall friction coefficient (paper 0)
+      restitution:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0
+        description: normal restitution coefficient (paper 0)
+      confining:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+12
+        default: 1.0e+4
+        description: confining stress sigma0 in Pa (paper 1e4)
+      dt:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 2.0e-4
+        description: time step in s (paper 2e-4)
+      theta:
+        type: number
+        minimum: 0.5
+        maximum: 1
+        default: 0.5
+        description: theta of the Moreau-Jean scheme
+      tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.666e-4
+        description: NLGS tolerance, quadratic-mean sweep test (LMGC90's 1.666e-4)
+      max_sweeps:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 1000
+        description: NLGS sweep cap per step
+      gravity:
+        type: number
+        minimum: 0
+        maximum: 1000
+        default: 0
+        description: gravity in m/s^2 along -z (paper 0)
+  compress:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: isotropic compression and its equilibrium criterion
+    properties:
+      kinetic_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 1.0e-4
+        description: kinetic energy per force-bearing particle over sigma0 d^3, at most
+      stress_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.01
+        description: wall stresses and internal mean stress within this fraction of sigma0
+      quiet_time:
+        type: number
+        minimum: 0
+        maximum: 1.0e+6
+        default: 0.02
+        description: the criterion must hold this long (s of simulated time)
+      max_time:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 60
+        description: give up after this much simulated time (s)
+  shear:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the triaxial compression test
+    properties:
+      velocity:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 0.1
+        description: downward speed of the top wall in m/s (paper 0.1)
+      max_strain:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.9
+        default: 0.3
+        description: stop at this vertical strain dH/H0 (paper 0.3)
+      snapshots:
+        type: array
+        items: {type: number, minimum: 0, maximum: 0.9}
+        default: [0.05, 0.1, 0.2, 0.3]
+        description: vertical strains dH/H0 at which every contact is stored
+      series_every:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 10
+        description: steps between two rows of the time series
+      checkpoint_every:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 300
+        description: seconds of wall time between checkpoints
   figures:
     type: object
     additionalProperties: false

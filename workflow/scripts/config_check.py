@@ -73,6 +73,16 @@ def _cross_checks(config):
         if isinstance(bounds, list) and len(bounds) == 2 and all(isinstance(b, (int, float)) for b in bounds):
             if bounds[0] > bounds[1]:
                 problems.append(f"shapes.{name} = {bounds}: [min, max] with min <= max")
+    deposit = config.get("deposit", {})
+    diameters, fractions = deposit.get("diameters"), deposit.get("fractions")
+    if isinstance(diameters, list) and isinstance(fractions, list):
+        if len(diameters) != len(fractions):
+            problems.append(f"deposit.fractions has {len(fractions)} entries but deposit.diameters has {len(diameters)}")
+        elif all(isinstance(f, (int, float)) for f in fractions) and abs(sum(fractions) - 1) > 1e-9:
+            problems.append(f"deposit.fractions = {fractions}: must sum to 1 (they sum to {sum(fractions):g})")
+    low, high = deposit.get("initial_solid_fraction", 0.25), deposit.get("target_solid_fraction", 0.6)
+    if isinstance(low, (int, float)) and isinstance(high, (int, float)) and low >= high:
+        problems.append(f"deposit.initial_solid_fraction = {low} must be below deposit.target_solid_fraction = {high}")
     return problems
 
 

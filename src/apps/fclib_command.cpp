@@ -1,0 +1,90 @@
+// polyshear fclib-solve: the engine's NLGS and local solver on a stored fclib problem.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "io/fclib_file.hpp"
+#include "solve/natural_map_solve.hpp"
+
+namespace polyshear::apps {
+namespace {
+
+enum class Criterion { natural, quad, maxm };
+
+struct FclibOptions {
+  std::string path;
+  Criterion criterion = Criterion::natural;
+  double tolerance = 1e-6;
+  int max_sweeps = 2000;
+  bool json = false;
+};
+
+FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options, Eigen::VectorXd& r) {
+  if (options.criterion == Criterion::natural)
+    return solve_to_natural_map_residual(problem, options.tolerance, options.max_sweeps, r);
+  NlgsOptions nlgs;
+  nlgs.norm = options.criterion == Criterion::quad ? ConvergenceNorm::quad : ConvergenceNorm::maxm;
+  nlgs.tolerance = options.tolerance;
+  nlgs.max_sweeps = options.max_sweeps;
+  return solve_friction_contact(problem, nlgs, r);
+}
+
+void run_fclib(const FclibOptions& options) {
+  auto problem = read_fclib_problem(options.path);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
+  auto outcome = solve(problem, options, r);
+  const char* criterion = options.criterion == Criterion::natural ? "natural" :
+                          options.criterion == Criterion::quad    ? "quad"
+                                                                  : "maxm";
+  if (options.json) {
+    nlohmann::ordered_json report = {{"file", options.path},
+                                     {"contacts", problem.contacts},
+                                     {"criterion", criterion},
+                                     {"tolerance", options.tolerance},
+                                     {"converged", outcome.converged},
+                                     {"sweeps", outcome.sweeps},
+                                     {"seconds", outcome.seconds},
+                                     {"residual_over_q", outcome.residual.relative_to_q},
+                                     {"residual_over_1pq", outcome.residual.relative_to_one_plus_q},
+                                     {"residual_over_max", outcome.residual.relative_to_largest}};
+    std::printf("%s\n", report.dump().c_str());
+    return;
+  }
+  std::printf("%s: %d contacts, criterion %s, tolerance %g\n", options.path.c_str(), problem.contacts, criterion,
+              options.tolerance);
+  std::printf("%s after %d sweeps in %.4f s\n", outcome.converged ? "converged" : "NOT converged", outcome.sweeps,
+              outcome.seconds);
+  std::printf("natural-map residual: %.3e over |q|, %.3e over 1+|q|, %.3e over max(|q|,|r|,|u|)\n",
+              outcome.residual.relative_to_q, outcome.residual.relative_to_one_plus_q,
+              outcome.residual.relative_to_largest);
+}
+
+}  // namespace
+
+void add_fclib_command(CLI::App& app) {
+  auto options = std::make_shared<FclibOptions>();
+  auto* command = app.add_subcommand("fclib-solve", "solve an fclib local frictional-contact problem (HDF5) with "
+                                                    "the engine's NLGS and report the residuals");
+  command->add_option("file", options->path, "fclib problem file (.hdf5)")->required()->check(CLI::ExistingFile);
+  const std::map<std::string, Criterion> criteria{
+      {"natural", Criterion::natural}, {"quad", Criterion::quad}, {"maxm", Criterion::maxm}};
+  command
+      ->add_option("--criterion", options->criterion,
+                   "stopping test: natural (natural-map residual over 1+|q|, fclib's), or the engine's "
+                   "sweep tests quad / maxm (LMGC90's)")
+      ->transform(CLI::CheckedTransformer(criteria, CLI::ignore_case))
+      ->capture_default_str();
+  command->add_option("--tol", options->tolerance, "tolerance of the stopping test")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--max-sweeps", options->max_sweeps, "sweep cap")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  command->add_flag("--json", options->json,
+                    "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");
+  command->callback([options] { run_fclib(*options); });
+}
+
+}  // namespace polyshear::apps

@@ -1,0 +1,168 @@
+// polyshear deposit and polyshear compress: the preparation of a sample.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "apps/progress.hpp"
+#include "apps/step_options.hpp"
+#include "io/packing_file.hpp"
+#include "protocol/loading.hpp"
+
+namespace polyshear::apps {
+namespace {
+
+struct DepositOptions {
+  DepositParams params;
+  std::vector<double> diameters{0.025, 0.0375, 0.05};
+  std::vector<double> fractions{0.50, 0.34, 0.16};
+  std::string output;
+  std::string config = "{}";
+};
+
+void run_deposit(DepositOptions options, const Invocation& invocation) {
+  if (options.diameters.size() != options.fractions.size())
+    throw std::invalid_argument("--diameters and --fractions must have the same length");
+  options.params.sizes.clear();
+  for (std::size_t k = 0; k < options.diameters.size(); ++k)
+    options.params.sizes.push_back({options.diameters[k], options.fractions[k]});
+  auto packing = deposit_spheres(options.params);
+  const Box box = box_of(packing);
+  nlohmann::ordered_json report = {{"particles", packing.particles},
+                                   {"solid_fraction", solid_fraction(packing)},
+                                   {"box", {box.extent().x(), box.extent().y(), box.extent().z()}},
+                                   {"mean_diameter", mean_particle_diameter(packing)}};
+  write_packing(options.output, packing, {"deposit", 0, 0, report.dump()},
+                {invocation.command_line, options.config, options.params.seed});
+  spdlog::info("deposited {} spheres at solid fraction {:.3f} in a {:.3f} x {:.3f} x {:.3f} m box -> {}",
+               packing.particles, solid_fraction(packing), box.extent().x(), box.extent().y(), box.extent().z(),
+               options.output);
+}
+
+struct CompressOptions {
+  std::string input;
+  std::string output;
+  CompressionParams params;
+  SteppingFlags stepping;
+  std::string config = "{}";
+};
+
+std::string compression_report(const Packing& packing, const MoreauJean& stepper, const CompressionState& state) {
+  const Box box = box_of(packing);
+  const double d = mean_particle_diameter(packing);
+  nlohmann::ordered_json report = {{"solid_fraction", solid_fraction(packing)},
+                                   {"z", coordination(packing, stepper).z},
+                                   {"H0_over_mean_d", box.extent().z() / d},
+                                   {"H_over_L", box.extent().z() / box.extent().x()},
+                                   {"box", {box.extent().x(), box.extent().y(), box.extent().z()}},
+                                   {"time", state.time},
+                                   {"steps", state.steps},
+                                   {"relative_kinetic_energy", state.kinetic},
+                                   {"stress_mismatch", state.stress_mismatch},
+                                   {"largest_overlap_over_d", stepper.largest_overlap() / d}};
+  return report.dump();
+}
+
+void check_state(const Packing& packing, const MoreauJean& stepper) {
+  for (int body = 0; body < packing.scene.body_count(); ++body)
+    if (!packing.scene.state.position[std::size_t(body)].allFinite() ||
+        !packing.scene.state.velocity[std::size_t(body)].allFinite())
+      throw std::runtime_error("the state became non-finite (NaN or inf) at t = " + std::to_string(stepper.time()) +
+                               " s, body " + std::to_string(body) + "; try a smaller --dt");
+}
+
+void run_compress(const CompressOptions& options, const Invocation& invocation) {
+  PackingStage previous;
+  auto packing = read_packing(options.input, &previous);
+  CompressionParams params = options.params;
+  params.laws = options.stepping.laws;
+  start_compression(packing, params);
+  MoreauJean stepper(packing.scene, resolved_step_options(options.stepping));
+  CompressionState state;
+  Progress progress("compress", options.stepping.progress_interval);
+  std::uint64_t seed = 0;
+  while (!state.in_equilibrium) {
+    auto report = stepper.step();
+    ++state.steps;
+    if (state.steps % params.check_every != 0) continue;
+    check_state(packing, stepper);
+    update_compression(packing, stepper, params, state);
+    progress.report(fmt::format("t {:.3f} s  solid fraction {:.4f}  Ek/(s0 d^3) {:.2e}  stress mismatch {:.2f}%  "
+                                "sweeps {}  {:.0f} steps/s",
+                                state.time, state.solid_fraction, state.kinetic, 100 * state.stress_mismatch,
+                                report.sweeps, double(state.steps) / std::max(progress.elapsed(), 1e-9)),
+                    -1);
+    if (state.time > params.max_time)
+      throw std::runtime_error(fmt::format("no equilibrium after {} s of simulated time (kinetic {:.2e}, stress "
+                                           "mismatch {:.2f}%): raise --max-time or relax the criterion",
+                                           params.max_time, state.kinetic, 100 * state.stress_mismatch));
+  }
+  progress.finish();
+  auto report = compression_report(packing, stepper, state);
+  write_packing(options.output, packing, {"compress", state.time, state.steps, report},
+                {invocation.command_line, options.config, seed});
+  spdlog::info("compressed in {} steps ({:.3f} s simulated, {:.1f} s wall): {}", state.steps, state.time,
+               progress.elapsed(), report);
+}
+
+}  // namespace
+
+void add_deposit_command(CLI::App& app, const Invocation& invocation) {
+  auto options = std::make_shared<DepositOptions>();
+  auto* command = app.add_subcommand("deposit", "place a loose, non-overlapping random packing of spheres in a box");
+  auto& p = options->params;
+  command->add_option("--particles,-n", p.particles, "number of particles")->check(CLI::Range(1, 100000000))->capture_default_str();
+  command->add_option("--diameters", options->diameters, "diameters of the size classes (m)")->capture_default_str();
+  command->add_option("--fractions", options->fractions, "number fraction of each class (sum 1)")->capture_default_str();
+  command->add_option("--density", p.density, "particle density (kg/m^3)")->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--initial-solid-fraction", p.initial_solid_fraction, "solid fraction of the deposit")
+      ->check(CLI::Range(0.01, 0.5))
+      ->capture_default_str();
+  command->add_option("--target-solid-fraction", p.target_solid_fraction,
+                      "solid fraction expected after compression (sizes the box)")
+      ->check(CLI::Range(0.3, 0.74))
+      ->capture_default_str();
+  command->add_option("--aspect-ratio", p.aspect_ratio, "H/L after compression")->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--wall-mass-factor", p.wall_mass_factor,
+                      "wall mass in units of a layer of particles over its face (mean mass x area / mean d^2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--seed", p.seed, "random seed")->capture_default_str();
+  command->add_option("--output,-o", options->output, "packing file (HDF5)")->required();
+  add_provenance_config_option(*command, options->config);
+  command->callback([options, &invocation] { run_deposit(*options, invocation); });
+}
+
+void add_compress_command(CLI::App& app, const Invocation& invocation) {
+  auto options = std::make_shared<CompressOptions>();
+  auto* command = app.add_subcommand("compress", "isotropic compression: every wall stress-driven at the confining "
+                                                 "stress, zero gravity by default, until equilibrium");
+  command->add_option("--input,-i", options->input, "packing file (HDF5)")->required()->check(CLI::ExistingFile);
+  command->add_option("--output,-o", options->output, "compressed packing file (HDF5)")->required();
+  auto& p = options->params;
+  command->add_option("--confining", p.confining, "confining stress sigma0 (Pa)")->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--kinetic-tolerance", p.kinetic_tolerance,
+                      "equilibrium: kinetic energy per particle / (sigma0 d^3) at most")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--stress-tolerance", p.stress_tolerance,
+                      "equilibrium: wall and internal stresses within this fraction of sigma0")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--quiet-time", p.quiet_time, "equilibrium: the criterion holds for this long (s)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--max-time", p.max_time, "give up after this much simulated time (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--check-every", p.check_every, "steps between evaluations of the criterion")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  add_stepping_flags(*command, options->stepping);
+  add_provenance_config_option(*command, options->config);
+  command->callback([options, &invocation] { run_compress(*options, invocation); });
+}
+
+}  // namespace polyshear::apps

@@ -1,0 +1,55 @@
+#include "apps/step_options.hpp"
+
+#include <omp.h>
+
+#include <stdexcept>
+
+namespace polyshear::apps {
+
+void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
+  command.add_option("--dt", flags.step.time_step, "time step (s)")->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
+      ->check(CLI::Range(0.5, 1.0))
+      ->capture_default_str();
+  command.add_option("--tolerance", flags.step.nlgs.tolerance, "NLGS tolerance (quadratic-mean sweep test)")
+      ->check(CLI::Range(1e-14, 1.0))
+      ->capture_default_str();
+  command.add_option("--max-sweeps", flags.step.nlgs.max_sweeps, "NLGS sweep cap per step")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  command.add_option("--wall-friction", flags.laws.wall_friction, "particle-wall friction coefficient")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  command.add_option("--restitution", flags.laws.restitution, "normal restitution of every contact")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command.add_option("--gravity", flags.gravity, "gravity (m/s^2): a magnitude (along -z) or gx gy gz [default: 0]")
+      ->expected(1, 3);
+  command.add_option("--alert-distance", flags.step.alert_distance,
+                     "contact alert distance (m); negative: 0.1 x the smallest radius")
+      ->capture_default_str();
+  command.add_option("--margin", flags.step.margin, "broad-phase skin (m); negative: 0.3 x the smallest radius")
+      ->capture_default_str();
+  command.add_option("--threads,-j", flags.threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  command.add_option("--progress-every", flags.progress_interval, "seconds of wall time between progress lines")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+StepOptions resolved_step_options(const SteppingFlags& flags) {
+  StepOptions options = flags.step;
+  if (flags.gravity.size() == 1) {
+    options.gravity = Vec3(0, 0, -flags.gravity[0]);
+  } else if (flags.gravity.size() == 3) {
+    options.gravity = Vec3(flags.gravity[0], flags.gravity[1], flags.gravity[2]);
+  } else if (!flags.gravity.empty()) {
+    throw std::invalid_argument("--gravity takes a magnitude or three components");
+  }
+  omp_set_num_threads(flags.threads);
+  return options;
+}
+
+}  // namespace polyshear::apps

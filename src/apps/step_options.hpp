@@ -1,0 +1,23 @@
+#pragma once
+// The physics knobs shared by every stage that steps a packing, as CLI flags.
+#include <CLI/CLI.hpp>
+#include <vector>
+
+#include "protocol/loading.hpp"
+#include "solve/moreau_jean.hpp"
+
+namespace polyshear::apps {
+
+struct SteppingFlags {
+  StepOptions step;
+  ContactLaws laws;
+  std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector
+  int threads = 1;
+  double progress_interval = 10;  // s of wall time between progress lines
+};
+
+void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
+// Gravity from the flag, the thread count set; throws on a malformed gravity.
+StepOptions resolved_step_options(const SteppingFlags& flags);
+
+}  // namespace polyshear::apps

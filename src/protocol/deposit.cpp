@@ -1,0 +1,161 @@
+#include "protocol/deposit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "math/random.hpp"
+
+namespace polyshear {
+namespace {
+
+void check(const DepositParams& params) {
+  if (params.particles < 1) throw std::invalid_argument("deposit: particles must be >= 1");
+  if (params.sizes.empty()) throw std::invalid_argument("deposit: no size classes");
+  double total = 0;
+  for (const auto& size : params.sizes) {
+    if (size.diameter <= 0) throw std::invalid_argument("deposit: diameters must be > 0");
+    if (size.fraction < 0 || size.fraction > 1) throw std::invalid_argument("deposit: fractions must be in [0, 1]");
+    total += size.fraction;
+  }
+  if (std::abs(total - 1) > 1e-9) throw std::invalid_argument("deposit: size fractions must sum to 1");
+  if (params.initial_solid_fraction <= 0 || params.initial_solid_fraction >= params.target_solid_fraction)
+    throw std::invalid_argument("deposit: need 0 < initial solid fraction < target solid fraction");
+  if (params.target_solid_fraction >= 0.74) throw std::invalid_argument("deposit: target solid fraction must be < 0.74");
+  if (params.aspect_ratio <= 0) throw std::invalid_argument("deposit: aspect ratio must be > 0");
+  if (params.density <= 0 || params.wall_mass_factor <= 0)
+    throw std::invalid_argument("deposit: density and wall mass factor must be > 0");
+}
+
+// Random sequential addition on a cell grid of cell size >= the largest diameter:
+// a candidate overlapping nothing in its 27 neighbouring cells is kept.
+class Placement {
+ public:
+  Placement(const Vec3& extent, double largest_diameter) : extent_(extent) {
+    for (int axis = 0; axis < 3; ++axis)
+      cells_[axis] = std::max(1, static_cast<int>(std::floor(extent[axis] / largest_diameter)));
+    members_.resize(static_cast<std::size_t>(cells_[0] * cells_[1] * cells_[2]));
+  }
+
+  bool try_add(const Vec3& centre, double radius) {
+    const auto cell = cell_of(centre);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          std::array<int, 3> near{cell[0] + dx, cell[1] + dy, cell[2] + dz};
+          if (!inside(near)) continue;
+          for (int other : members_[index(near)])
+            if ((centres_[std::size_t(other)] - centre).norm() < radii_[std::size_t(other)] + radius) return false;
+        }
+    members_[index(cell)].push_back(static_cast<int>(centres_.size()));
+    centres_.push_back(centre);
+    radii_.push_back(radius);
+    return true;
+  }
+
+  const std::vector<Vec3>& centres() const { return centres_; }
+
+ private:
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    std::array<int, 3> cell{};
+    for (int axis = 0; axis < 3; ++axis)
+      cell[axis] = std::clamp(static_cast<int>(p[axis] / extent_[axis] * cells_[axis]), 0, cells_[axis] - 1);
+    return cell;
+  }
+  bool inside(const std::array<int, 3>& cell) const {
+    for (int axis = 0; axis < 3; ++axis)
+      if (cell[axis] < 0 || cell[axis] >= cells_[axis]) return false;
+    return true;
+  }
+  std::size_t index(const std::array<int, 3>& cell) const {
+    return static_cast<std::size_t>((cell[0] * cells_[1] + cell[1]) * cells_[2] + cell[2]);
+  }
+
+  Vec3 extent_;
+  std::array<int, 3> cells_{};
+  std::vector<std::vector<int>> members_;
+  std::vector<Vec3> centres_;
+  std::vector<double> radii_;
+};
+
+constexpr int attempts_per_particle = 20000;
+
+}  // namespace
+
+std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes) {
+  std::vector<int> counts(sizes.size());
+  std::vector<std::pair<double, std::size_t>> remainders;
+  int assigned = 0;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const double exact = particles * sizes[k].fraction;
+    counts[k] = static_cast<int>(std::floor(exact));
+    assigned += counts[k];
+    remainders.emplace_back(exact - counts[k], k);
+  }
+  // largest remainders first; ties to the earlier class, so the result is deterministic
+  std::stable_sort(remainders.begin(), remainders.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; assigned < particles; ++k, ++assigned) ++counts[remainders[k].second];
+  return counts;
+}
+
+Packing deposit_spheres(const DepositParams& params) {
+  check(params);
+  const auto counts = class_counts(params.particles, params.sizes);
+
+  // the diameters to place, largest first (random addition jams late on big ones)
+  std::vector<double> diameters;
+  for (std::size_t k = 0; k < counts.size(); ++k) diameters.insert(diameters.end(), counts[k], params.sizes[k].diameter);
+  std::stable_sort(diameters.begin(), diameters.end(), std::greater<>());
+  double solid_volume = 0;
+  for (double d : diameters) solid_volume += std::numbers::pi / 6 * d * d * d;
+
+  // compressed box: L x L x (aspect L) holding the solid at the target fraction;
+  // the deposit box is that box scaled so the solid fills it at the initial fraction
+  const double compressed_volume = solid_volume / params.target_solid_fraction;
+  const double side = std::cbrt(compressed_volume / params.aspect_ratio);
+  const double scale = std::cbrt(params.target_solid_fraction / params.initial_solid_fraction);
+  const Vec3 extent = scale * Vec3(side, side, params.aspect_ratio * side);
+  if (extent.minCoeff() <= diameters.front())
+    throw std::runtime_error("deposit: the box is smaller than the largest particle; use more particles");
+
+  Rng rng(params.seed);
+  Placement placement(extent, diameters.front());
+  for (std::size_t n = 0; n < diameters.size(); ++n) {
+    const double radius = diameters[n] / 2;
+    bool placed = false;
+    for (int attempt = 0; attempt < attempts_per_particle && !placed; ++attempt) {
+      const Vec3 centre(rng.uniform(radius, extent.x() - radius), rng.uniform(radius, extent.y() - radius),
+                        rng.uniform(radius, extent.z() - radius));
+      placed = placement.try_add(centre, radius);
+    }
+    if (!placed)
+      throw std::runtime_error("deposit: could not place particle " + std::to_string(n + 1) + " of " +
+                               std::to_string(diameters.size()) + " at initial solid fraction " +
+                               std::to_string(params.initial_solid_fraction) + "; lower it");
+  }
+
+  Packing packing;
+  Scene& scene = packing.scene;
+  const int particle_material = add_material(scene);
+  const int wall_material = add_material(scene);
+  for (std::size_t n = 0; n < diameters.size(); ++n)
+    add_sphere(scene, placement.centres()[n], diameters[n] / 2, params.density, particle_material);
+  // a wall weighs a layer of particles over its face, so that under one stress every
+  // wall accelerates alike and the compression keeps the box's aspect ratio
+  const double mean_mass = params.density * solid_volume / static_cast<double>(diameters.size());
+  const double mean_diameter = std::accumulate(diameters.begin(), diameters.end(), 0.0) / double(diameters.size());
+  packing.walls = add_box_walls(scene, Vec3::Zero(), extent, 1.0, wall_material);
+  for (int wall : packing.walls) {
+    const double area = wall_area(scene, scene.state.position, wall);
+    scene.model.mass[std::size_t(wall)] = params.wall_mass_factor * mean_mass * area / (mean_diameter * mean_diameter);
+  }
+  packing.particles = static_cast<int>(diameters.size());
+  packing.density = params.density;
+  return packing;
+}
+
+}  // namespace polyshear

@@ -1,0 +1,46 @@
+#pragma once
+// Deposition: a loose, non-overlapping, seeded random placement of the size
+// distribution in a box of square base, sized so that once compressed to the
+// target solid fraction the box has the requested aspect ratio H/L.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace polyshear {
+
+struct SizeClass {
+  double diameter = 0;  // m
+  double fraction = 0;  // by number, in [0, 1]; the fractions sum to 1
+};
+
+struct DepositParams {
+  int particles = 1000;
+  std::vector<SizeClass> sizes = {{0.025, 0.50}, {0.0375, 0.34}, {0.05, 0.16}};  // the paper's
+  double density = 2700;                // kg/m^3 (results are quasistatic; recorded)
+  double initial_solid_fraction = 0.25; // of the deposit, well below the compressed ~0.6
+  double target_solid_fraction = 0.6;   // expected after compression: sets the box size
+  double aspect_ratio = 2;              // H/L after compression
+  double wall_mass_factor = 1;          // wall mass = factor x mean particle mass x face area / mean d^2
+  std::uint64_t seed = 1;
+};
+
+// Particles are bodies 0..N-1 (largest first, as placed), the six walls N..N+5 in the
+// order x-, x+, y-, y+, z-, z+. Material 0 is the particles', material 1 the walls'
+// (both frictionless until the protocol sets the laws).
+struct Packing {
+  Scene scene;
+  std::array<int, 6> walls{};
+  int particles = 0;
+  double density = 0;  // of every particle, kg/m^3
+};
+
+// Numbers of particles of each class: largest-remainder rounding of N x fraction.
+std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes);
+
+// Throws std::invalid_argument for bad parameters and std::runtime_error when the
+// random sequential placement cannot reach the requested initial solid fraction.
+Packing deposit_spheres(const DepositParams& params);
+
+}  // namespace polyshear

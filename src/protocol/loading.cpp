@@ -1,0 +1,90 @@
+#include "protocol/loading.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace polyshear {
+namespace {
+
+constexpr int particle_material = 0;
+constexpr int wall_material = 1;
+constexpr std::size_t bottom = 4, top = 5;
+
+}  // namespace
+
+void apply_contact_laws(Packing& packing, const ContactLaws& laws) {
+  set_contact_law(packing.scene, particle_material, particle_material, laws.particle_friction, laws.restitution);
+  set_contact_law(packing.scene, particle_material, wall_material, laws.wall_friction, laws.restitution);
+}
+
+void start_compression(Packing& packing, const CompressionParams& params) {
+  apply_contact_laws(packing, params.laws);
+  for (int wall : packing.walls) set_drive(packing.scene, wall, Drive::stress, params.confining);
+}
+
+void update_compression(const Packing& packing, const MoreauJean& stepper, const CompressionParams& params,
+                        CompressionState& state) {
+  state.time = stepper.time();
+  state.kinetic = relative_kinetic_energy(packing, stepper, params.confining);
+  double mismatch = std::abs(invariants(internal_stress(packing, stepper)).p / params.confining - 1);
+  for (double stress : wall_stresses(packing, stepper)) mismatch = std::max(mismatch, std::abs(stress / params.confining - 1));
+  state.stress_mismatch = mismatch;
+  state.solid_fraction = solid_fraction(packing);
+  const bool holds = state.kinetic <= params.kinetic_tolerance && mismatch <= params.stress_tolerance;
+  if (!holds) {
+    state.quiet_since = -1;
+  } else if (state.quiet_since < 0) {
+    state.quiet_since = state.time;
+  }
+  state.in_equilibrium = holds && state.time - state.quiet_since >= params.quiet_time;
+}
+
+void start_shear(Packing& packing, const ShearParams& params) {
+  apply_contact_laws(packing, params.laws);
+  for (std::size_t k = 0; k < 4; ++k) set_drive(packing.scene, packing.walls[k], Drive::stress, params.confining);
+  set_drive(packing.scene, packing.walls[bottom], Drive::fixed, 0);
+  set_drive(packing.scene, packing.walls[top], Drive::velocity, params.velocity);
+}
+
+ShearReference shear_reference(const Packing& packing) {
+  const Box box = box_of(packing);
+  return {box.extent(), box.volume()};
+}
+
+SeriesRow measure_shear(const Packing& packing, const MoreauJean& stepper, const StepReport& report,
+                        const ShearReference& reference, const ShearParams& params) {
+  SeriesRow row;
+  row.time = stepper.time();
+  row.step = report.step;
+  const Box box = box_of(packing);
+  row.extent = box.extent();
+  row.wall_stress = wall_stresses(packing, stepper);
+  for (std::size_t k = 0; k < 6; ++k)
+    row.wall_force[k] = row.wall_stress[k] * wall_area(packing.scene, packing.scene.state.position, packing.walls[k]);
+  row.stress = internal_stress(packing, stepper);
+  const Vec3 shortening = reference.extent - row.extent;  // dL, dl, dH
+  row.eps1 = std::log1p(shortening.z() / reference.extent.z());
+  row.eps2 = std::log1p(shortening.x() / reference.extent.x());
+  row.eps3 = std::log1p(shortening.y() / reference.extent.y());
+  row.epsp = std::log1p((box.volume() - reference.volume) / reference.volume);
+  row.epsq = row.eps1 - row.eps2;
+  const auto stress = invariants(row.stress);
+  row.p = stress.p;
+  row.q = stress.q;
+  row.z = coordination(packing, stepper).z;
+  row.kinetic_energy = kinetic_energy(packing.scene);
+  row.sweeps = report.sweeps;
+  row.residual = report.residual;
+  // I = (dH/dt / H) sqrt(m / (d p)) (eq. 3) with m the mean particle mass: the paper
+  // says "total mass", but only a particle's mass gives its I ~ 1e-3 (GDR MiDi's
+  // I = strain rate x d / sqrt(p / density))
+  const double strain_rate = params.velocity / row.extent.z();
+  const double pressure = std::max(stress.p, 1e-300);
+  const double particle_mass = total_particle_mass(packing) / packing.particles;
+  row.inertial_number = strain_rate * std::sqrt(particle_mass / (mean_particle_diameter(packing) * pressure));
+  row.largest_overlap = stepper.largest_overlap();
+  row.vertical_strain = shortening.z() / reference.extent.z();
+  return row;
+}
+
+}  // namespace polyshear

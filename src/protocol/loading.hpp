@@ -1,0 +1,91 @@
+#pragma once
+// The two loadings of the paper's protocol, stepped by the caller so that it can
+// write series, snapshots and checkpoints between steps (the protocol knows no files).
+#include <functional>
+
+#include "protocol/measure.hpp"
+
+namespace polyshear {
+
+struct ContactLaws {
+  double particle_friction = 0.5;  // particle-particle (paper 0.5)
+  double wall_friction = 0;        // particle-wall (paper 0)
+  double restitution = 0;          // normal, every contact (paper 0)
+};
+void apply_contact_laws(Packing& packing, const ContactLaws& laws);
+
+// Isotropic compression: every wall stress-driven at sigma0, until equilibrium:
+// relative kinetic energy <= kinetic_tolerance, and every wall stress and the mean
+// internal stress within stress_tolerance of sigma0, both holding without a break
+// for quiet_time.
+struct CompressionParams {
+  double confining = 1e4;          // sigma0, Pa
+  ContactLaws laws;
+  double kinetic_tolerance = 1e-4; // kinetic energy per particle / (sigma0 d^3)
+  double stress_tolerance = 0.01;  // relative
+  double quiet_time = 0.02;        // s
+  double max_time = 60;            // s; not in equilibrium by then is an error
+  int check_every = 20;            // steps between two evaluations of the criterion
+};
+
+struct CompressionState {
+  double time = 0;
+  long steps = 0;
+  double kinetic = 0;           // relative kinetic energy
+  double stress_mismatch = 0;   // largest relative deviation from sigma0
+  double quiet_since = -1;      // time the criterion started to hold, -1 if it does not
+  double solid_fraction = 0;
+  bool in_equilibrium = false;
+};
+
+// Sets the drives and laws for the compression.
+void start_compression(Packing& packing, const CompressionParams& params);
+// Evaluates the criterion after a step (call every check_every steps).
+void update_compression(const Packing& packing, const MoreauJean& stepper, const CompressionParams& params,
+                        CompressionState& state);
+
+// Triaxial compression: the top wall (z+) moves down at `velocity`, the bottom (z-)
+// is fixed, the four lateral walls are stress-driven at sigma0; until the vertical
+// strain dH/H0 reaches max_strain.
+struct ShearParams {
+  double confining = 1e4;
+  ContactLaws laws;
+  double velocity = 0.1;   // m/s, downwards
+  double max_strain = 0.3; // dH/H0
+};
+void start_shear(Packing& packing, const ShearParams& params);
+
+// The box at the start of the shear, the reference of every strain.
+struct ShearReference {
+  Vec3 extent = Vec3::Zero();  // L (x), l (y), H (z)
+  double volume = 0;
+};
+
+// One row of the shear's time series. Strains after the paper (section 3):
+// eps1 = ln(1 + dH/H0) with dH = H0 - H (compression positive), eps2 = ln(1 + dL/L0)
+// with dL = L0 - L, eps3 likewise with l; eps_p = ln(1 + dV/V0) with dV = V - V0
+// (dilation positive); eps_q = eps1 - eps2.
+struct SeriesRow {
+  double time = 0;
+  long step = 0;
+  Vec3 extent = Vec3::Zero();
+  std::array<double, 6> wall_force{};   // N, along each wall's inward normal, compressive positive
+  std::array<double, 6> wall_stress{};  // Pa
+  Mat3 stress = Mat3::Zero();           // internal, Pa
+  double eps1 = 0, eps2 = 0, eps3 = 0, epsp = 0, epsq = 0;
+  double p = 0, q = 0;
+  double z = 0;
+  double kinetic_energy = 0;  // J
+  int sweeps = 0;
+  double residual = 0;
+  double inertial_number = 0;
+  double largest_overlap = 0;  // m
+  double vertical_strain = 0;  // dH/H0
+};
+
+SeriesRow measure_shear(const Packing& packing, const MoreauJean& stepper, const StepReport& report,
+                        const ShearReference& reference, const ShearParams& params);
+
+ShearReference shear_reference(const Packing& packing);
+
+}  // namespace polyshear

@@ -1,0 +1,66 @@
+#pragma once
+// The NLGS stopping test, LMGC90 style, measured on the change of the impulses
+// between two sweeps in each contact's energy norm |x|_W^2 = x^T W_c x, i.e. on
+// the relative velocity change the impulses cause (Cambou & Jean), which weighs
+// wall and particle contacts alike whatever their masses:
+//   Quad = sqrt( sum_c |dr_c|_W^2 / sum_c |r_c|_W^2 )
+//   Maxm = max_c |dr_c|_W / sqrt( sum_c |r_c|_W^2 / n )
+// A sweep that changes nothing has converged, loaded or not; and a change at the
+// rounding level of the velocities involved counts as nothing: a contact whose
+// change moves its velocity by at most 1e-13 v_c, v_c^2 the sum of the squared
+// velocities whose difference makes its relative velocity (else an unloaded contact
+// between two bodies moving together would chase rounding noise forever).
+#include <algorithm>
+#include <cmath>
+
+#include "math/types.hpp"
+#include "solve/coulomb_local.hpp"
+
+namespace polyshear {
+
+enum class ConvergenceNorm { quad, maxm };
+
+struct NlgsOptions {
+  ConvergenceNorm norm = ConvergenceNorm::quad;
+  double tolerance = 1.666e-4;
+  // A capped NLGS carries forces a finite number of contacts per step (Unger et al.
+  // 2002): the cap must exceed the number of contact layers across the sample.
+  int max_sweeps = 1000;
+  LocalSolverOptions local;
+};
+
+class SweepChange {
+ public:
+  void add(const Vec3& change, const Vec3& impulse, const Mat3& delassus, double velocity_scale_squared) {
+    const double change_squared = std::max(0.0, change.dot(delassus * change));
+    count_change(change_squared, delassus(0, 0), velocity_scale_squared);
+    impulse_sum_ += std::max(0.0, impulse.dot(delassus * impulse));
+    ++count_;
+  }
+  void add_normal(double change, double impulse, double delassus_nn, double velocity_scale_squared) {
+    count_change(delassus_nn * change * change, delassus_nn, velocity_scale_squared);
+    impulse_sum_ += delassus_nn * impulse * impulse;
+    ++count_;
+  }
+  double value(ConvergenceNorm norm) const {
+    if (change_sum_ == 0) return 0;
+    if (impulse_sum_ == 0) return INFINITY;
+    if (norm == ConvergenceNorm::quad) return std::sqrt(change_sum_ / impulse_sum_);
+    return std::sqrt(change_max_ / (impulse_sum_ / static_cast<double>(count_)));
+  }
+
+ private:
+  // |dr|_W^2 W_nn is about the square of the velocity change dr causes
+  void count_change(double change_squared, double delassus_nn, double velocity_scale_squared) {
+    if (change_squared * delassus_nn <= 1e-26 * velocity_scale_squared) return;
+    change_sum_ += change_squared;
+    change_max_ = std::max(change_max_, change_squared);
+  }
+
+  double change_sum_ = 0;
+  double change_max_ = 0;
+  double impulse_sum_ = 0;
+  long count_ = 0;
+};
+
+}  // namespace polyshear

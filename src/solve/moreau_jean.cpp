@@ -1,0 +1,406 @@
+#include "solve/moreau_jean.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace polyshear {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Loops over fewer items run on one thread: there a parallel region's start and
+// barrier cost more than the loop (and far more on an oversubscribed machine).
+constexpr int parallel_threshold = 256;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// q <- exp(phi / 2) q for a world rotation vector phi, renormalised; sin(x/2)/x by
+// its Taylor series near 0 so that tiny rotations keep full precision.
+Quat rotated(const Quat& orientation, const Vec3& rotation) {
+  const double angle = rotation.norm();
+  const double half_sine_over_angle =
+      angle < 1e-4 ? 0.5 - angle * angle / 48.0 : std::sin(0.5 * angle) / angle;
+  const Quat increment(std::cos(0.5 * angle), half_sine_over_angle * rotation.x(),
+                       half_sine_over_angle * rotation.y(), half_sine_over_angle * rotation.z());
+  return (increment * orientation).normalized();
+}
+
+StepOptions resolved(const Scene& scene, StepOptions options) {
+  if (!(options.theta >= 0.5 && options.theta <= 1)) throw std::invalid_argument("theta must lie in [0.5, 1]");
+  if (!(options.time_step > 0)) throw std::invalid_argument("time step must be positive");
+  double smallest_radius = INFINITY;
+  for (std::size_t body = 0; body < scene.model.shape.size(); ++body)
+    if (scene.model.shape[body] != ShapeKind::plane)
+      smallest_radius = std::min(smallest_radius, scene.model.bounding_radius[body]);
+  if (!std::isfinite(smallest_radius)) smallest_radius = 0;
+  if (options.alert_distance < 0) options.alert_distance = 0.1 * smallest_radius;
+  if (options.margin < 0) options.margin = 0.3 * smallest_radius;
+  return options;
+}
+
+}  // namespace
+
+MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
+    : scene_(scene),
+      options_(resolved(scene, options)),
+      narrow_phases_(scene.model.shape),
+      broad_phase_(scene.model, options_.margin) {
+  const auto bodies = static_cast<std::size_t>(scene.body_count());
+  inverse_mass_.assign(bodies, Mat3::Zero());
+  inverse_inertia_.assign(bodies, Mat3::Zero());
+  start_velocity_.resize(bodies);
+  start_angular_velocity_.resize(bodies);
+}
+
+StepReport MoreauJean::step() {
+  const Clock::time_point start = Clock::now();
+  start_velocity_ = scene_.state.velocity;
+  start_angular_velocity_ = scene_.state.angular_velocity;
+  predict_configuration();
+  prepare_bodies();
+  const double alert_distance = step_alert_distance();
+  const double prepare_seconds = seconds_since(start);
+
+  const Clock::time_point detection_start = Clock::now();
+  const long rebuilds = broad_phase_.rebuild_count();
+  detect(alert_distance);
+  const double detection_seconds = seconds_since(detection_start);
+
+  const Clock::time_point solver_start = Clock::now();
+  prepare_rows();
+  warm_start();
+  StepReport report = solve();
+  finish_step();
+  report.detection_seconds = detection_seconds;
+  report.solver_seconds = prepare_seconds + seconds_since(solver_start);
+  report.alert_distance = alert_distance;
+  report.broad_phase_rebuilt = broad_phase_.rebuild_count() != rebuilds;
+  report.step = steps_;
+  return report;
+}
+
+void MoreauJean::predict_configuration() {
+  const double lead = (1 - options_.theta) * options_.time_step;
+  BodyState& state = scene_.state;
+  const int bodies = scene_.body_count();
+#pragma omp parallel for schedule(static) if (bodies >= parallel_threshold)
+  for (int body = 0; body < bodies; ++body) {
+    const auto b = static_cast<std::size_t>(body);
+    const Drive drive = scene_.loading.drive[b];
+    if (drive == Drive::fixed) continue;
+    state.position[b] += lead * state.velocity[b];
+    if (drive == Drive::free) state.orientation[b] = rotated(state.orientation[b], lead * state.angular_velocity[b]);
+  }
+}
+
+double MoreauJean::step_alert_distance() const {
+  double fastest = 0;
+  const BodyState& state = scene_.state;
+  for (std::size_t b = 0; b < start_velocity_.size(); ++b) {
+    const double reach = scene_.model.bounding_radius[b];
+    const double start_speed = start_velocity_[b].norm() + start_angular_velocity_[b].norm() * reach;
+    const double free_speed = state.velocity[b].norm() + state.angular_velocity[b].norm() * reach;
+    fastest = std::max({fastest, start_speed, free_speed});
+  }
+  return std::max(options_.alert_distance, 4 * options_.time_step * fastest);
+}
+
+void MoreauJean::detect(double alert_distance) {
+  const BodyState& state = scene_.state;
+  broad_phase_.update(state.position, alert_distance);
+  contacts_.clear();
+  ContactPoint found[max_points_per_pair];
+  for (const BodyPair& pair : broad_phase_.pairs()) {
+    const NarrowPhase routine = narrow_phases_.routine(scene_.model.shape[static_cast<std::size_t>(pair.low)],
+                                                       scene_.model.shape[static_cast<std::size_t>(pair.high)]);
+    if (routine == nullptr) continue;
+    const int count = routine(scene_.model, state.position, state.orientation, pair.low, pair.high,
+                              alert_distance, found);
+    contacts_.insert(contacts_.end(), found, found + count);
+  }
+}
+
+// Free velocities, and the inverse masses the contacts see:
+//   free body:    M^-1 = I/m,  I^-1 = R diag(1/I_k) R^T, torque adds -omega x (I omega)
+//   stress wall:  M^-1 = n n^T / m (1 DOF), pushed by sigma * area along n
+//   velocity / fixed wall: prescribed velocity, M^-1 = 0
+void MoreauJean::prepare_bodies() {
+  const double h = options_.time_step;
+  const BodyModel& model = scene_.model;
+  const BodyLoading& loading = scene_.loading;
+  BodyState& state = scene_.state;
+  const int bodies = scene_.body_count();
+#pragma omp parallel for schedule(static) if (bodies >= parallel_threshold)
+  for (int body = 0; body < bodies; ++body) {
+    const auto b = static_cast<std::size_t>(body);
+    inverse_mass_[b].setZero();
+    inverse_inertia_[b].setZero();
+    switch (loading.drive[b]) {
+      case Drive::free: {
+        const double inverse_mass = 1.0 / model.mass[b];
+        const Mat3 rotation = state.orientation[b].toRotationMatrix();
+        const Vec3 inverse_moments = model.principal_inertia[b].cwiseInverse();
+        inverse_mass_[b] = inverse_mass * Mat3::Identity();
+        inverse_inertia_[b] = rotation * inverse_moments.asDiagonal() * rotation.transpose();
+        const Vec3 body_omega = rotation.transpose() * state.angular_velocity[b];
+        const Vec3 momentum = rotation * model.principal_inertia[b].cwiseProduct(body_omega);
+        state.velocity[b] += h * (options_.gravity + inverse_mass * loading.applied_force[b]);
+        state.angular_velocity[b] +=
+            h * (inverse_inertia_[b] * (loading.applied_torque[b] - state.angular_velocity[b].cross(momentum)));
+        break;
+      }
+      case Drive::stress: {
+        const Vec3& normal = model.normal[b];
+        const double push = loading.drive_value[b] * wall_area(scene_, state.position, body);
+        inverse_mass_[b] = normal * normal.transpose() / model.mass[b];
+        state.velocity[b] = (normal.dot(state.velocity[b]) + h * push / model.mass[b]) * normal;
+        break;
+      }
+      case Drive::velocity:
+        state.velocity[b] = loading.drive_value[b] * model.normal[b];
+        break;
+      case Drive::fixed:
+        state.velocity[b].setZero();
+        break;
+    }
+  }
+}
+
+Vec3 MoreauJean::relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
+                                   const std::vector<Vec3>& angular_velocity) const {
+  const auto a = static_cast<std::size_t>(row.body_a);
+  const auto b = static_cast<std::size_t>(row.body_b);
+  const Vec3 world = velocity[b] + angular_velocity[b].cross(row.lever_b) - velocity[a] -
+                     angular_velocity[a].cross(row.lever_a);
+  return row.frame.transpose() * world;
+}
+
+Vec3 MoreauJean::point_velocity(int body, const Vec3& lever) const {
+  const auto b = static_cast<std::size_t>(body);
+  return scene_.state.velocity[b] + scene_.state.angular_velocity[b].cross(lever);
+}
+
+// P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P).
+void MoreauJean::apply_impulse(const ContactRow& row, const Vec3& local_impulse) {
+  const auto a = static_cast<std::size_t>(row.body_a);
+  const auto b = static_cast<std::size_t>(row.body_b);
+  BodyState& state = scene_.state;
+  const Vec3 world = row.frame * local_impulse;
+  state.velocity[b] += inverse_mass_[b] * world;
+  state.angular_velocity[b] += inverse_inertia_[b] * row.lever_b.cross(world);
+  state.velocity[a] -= inverse_mass_[a] * world;
+  state.angular_velocity[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
+}
+
+void MoreauJean::prepare_rows() {
+  const double h = options_.time_step;
+  const double theta = options_.theta;
+  const BodyState& state = scene_.state;
+  const auto count = static_cast<int>(contacts_.size());
+  rows_.resize(contacts_.size());
+#pragma omp parallel for schedule(static) if (count >= parallel_threshold)
+  for (int k = 0; k < count; ++k) {
+    const ContactPoint& contact = contacts_[static_cast<std::size_t>(k)];
+    ContactRow& row = rows_[static_cast<std::size_t>(k)];
+    const auto a = static_cast<std::size_t>(contact.body_a);
+    const auto b = static_cast<std::size_t>(contact.body_b);
+    row.body_a = contact.body_a;
+    row.body_b = contact.body_b;
+    row.frame = contact.frame;
+    row.lever_a = contact.point - state.position[a];
+    row.lever_b = contact.point - state.position[b];
+    const Mat3 lever_a = skew(row.lever_a);
+    const Mat3 lever_b = skew(row.lever_b);
+    const Mat3 mobility = inverse_mass_[a] + inverse_mass_[b] - lever_a * inverse_inertia_[a] * lever_a -
+                          lever_b * inverse_inertia_[b] * lever_b;
+    const Mat3 delassus = row.frame.transpose() * mobility * row.frame;
+    row.local = local_block(0.5 * (delassus + delassus.transpose()));
+    const int material_a = scene_.model.material[a];
+    const int material_b = scene_.model.material[b];
+    row.friction = scene_.materials.friction_between(material_a, material_b);
+    const double restitution = scene_.materials.restitution_between(material_a, material_b);
+    const double start_normal = relative_velocity(row, start_velocity_, start_angular_velocity_)[0];
+    row.free_velocity = relative_velocity(row, state.velocity, state.angular_velocity);
+    const double free_normal = row.free_velocity[0];
+    const bool closing_with_restitution = restitution > 0 && contact.gap + theta * h * free_normal < 0;
+    row.bias = contact.gap > 0 && !closing_with_restitution
+                   ? contact.gap / (theta * h)
+                   : restitution * std::min(start_normal, 0.0) + (1 - theta) / theta * std::max(start_normal, 0.0);
+    row.impulse.setZero();
+  }
+}
+
+// Impulses of the contacts that were there last step, matched by identity
+// (body pair + feature) in one merge of the two sorted lists, carried in world
+// axes so that a rotated tangent frame does not scramble them.
+void MoreauJean::warm_start() {
+  std::size_t previous = 0;
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    while (previous < previous_contacts_.size() && identity_less(previous_contacts_[previous], contacts_[k]))
+      ++previous;
+    if (previous == previous_contacts_.size()) break;
+    if (identity_less(contacts_[k], previous_contacts_[previous])) continue;
+    ContactRow& row = rows_[k];
+    Vec3 impulse = row.frame.transpose() * previous_impulses_[previous];
+    if (row.friction == 0) impulse.tail<2>().setZero();
+    row.impulse = project_on_cone(impulse, row.friction);
+    apply_impulse(row, row.impulse);
+  }
+}
+
+StepReport MoreauJean::solve() {
+  StepReport report;
+  report.contact_points = static_cast<int>(rows_.size());
+  report.converged = true;
+  if (rows_.empty()) return report;
+  const NlgsOptions& nlgs = options_.nlgs;
+  report.converged = false;
+  for (int sweep = 1; sweep <= nlgs.max_sweeps; ++sweep) {
+    SweepChange change;
+    for (ContactRow& row : rows_) {
+      const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
+      const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
+      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+      const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+      const Mat3& delassus = row.local.delassus;
+      if (row.friction == 0) {
+        const double normal =
+            solve_normal_contact(delassus(0, 0), velocity[0] - delassus(0, 0) * row.impulse[0] + row.bias);
+        const double difference = normal - row.impulse[0];
+        if (difference != 0) apply_impulse(row, Vec3(difference, 0, 0));
+        change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+        row.impulse[0] = normal;
+      } else {
+        Vec3 local_velocity = velocity - delassus * row.impulse;
+        local_velocity[0] += row.bias;
+        Vec3 impulse = row.impulse;
+        solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
+        const Vec3 difference = impulse - row.impulse;
+        if (!difference.isZero(0)) apply_impulse(row, difference);
+        change.add(difference, impulse, delassus, velocity_scale_squared);
+        row.impulse = impulse;
+      }
+    }
+    report.sweeps = sweep;
+    report.residual = change.value(nlgs.norm);
+    if (report.residual <= nlgs.tolerance) {
+      report.converged = true;
+      break;
+    }
+  }
+  return report;
+}
+
+void MoreauJean::finish_step() {
+  previous_contacts_ = contacts_;
+  previous_impulses_.resize(rows_.size());
+  for (std::size_t k = 0; k < rows_.size(); ++k) previous_impulses_[k] = rows_[k].frame * rows_[k].impulse;
+
+  const double trail = options_.theta * options_.time_step;
+  BodyState& state = scene_.state;
+  const int bodies = scene_.body_count();
+#pragma omp parallel for schedule(static) if (bodies >= parallel_threshold)
+  for (int body = 0; body < bodies; ++body) {
+    const auto b = static_cast<std::size_t>(body);
+    const Drive drive = scene_.loading.drive[b];
+    if (drive == Drive::fixed) continue;
+    state.position[b] += trail * state.velocity[b];
+    if (drive == Drive::free) state.orientation[b] = rotated(state.orientation[b], trail * state.angular_velocity[b]);
+  }
+  time_ += options_.time_step;
+  ++steps_;
+}
+
+Vec3 MoreauJean::contact_force(int body) const {
+  Vec3 force = Vec3::Zero();
+  for (const ContactRow& row : rows_) {
+    if (row.body_b == body) force += row.frame * row.impulse;
+    if (row.body_a == body) force -= row.frame * row.impulse;
+  }
+  return force / options_.time_step;
+}
+
+void MoreauJean::restore(const StepperMemory& memory) {
+  time_ = memory.time;
+  steps_ = memory.steps;
+  previous_contacts_ = memory.contacts;
+  previous_impulses_ = memory.impulses;
+}
+
+double MoreauJean::largest_overlap() const {
+  double overlap = 0;
+  for (const ContactPoint& contact : contacts_) overlap = std::max(overlap, -contact.gap);
+  return overlap;
+}
+
+FrictionContactProblem MoreauJean::contact_problem() const {
+  const int points = static_cast<int>(rows_.size());
+  FrictionContactProblem problem;
+  problem.contacts = points;
+  problem.q.resize(3 * points);
+  problem.mu.resize(points);
+  // which points touch each body that moves under impulses
+  std::vector<std::vector<int>> points_on_body(static_cast<std::size_t>(scene_.body_count()));
+  for (int k = 0; k < points; ++k) {
+    const ContactRow& row = rows_[static_cast<std::size_t>(k)];
+    for (int body : {row.body_a, row.body_b})
+      if (!inverse_mass_[static_cast<std::size_t>(body)].isZero(0)) points_on_body[static_cast<std::size_t>(body)].push_back(k);
+    problem.q.segment<3>(3 * k) = row.free_velocity + Vec3(row.bias, 0, 0);
+    problem.mu[k] = row.friction;
+  }
+  auto side = [](const ContactRow& row, int body, Vec3& lever) {
+    lever = row.body_b == body ? row.lever_b : row.lever_a;
+    return row.body_b == body ? 1.0 : -1.0;
+  };
+  std::vector<Eigen::Triplet<double>> entries;
+  for (std::size_t body = 0; body < points_on_body.size(); ++body)
+    for (int i : points_on_body[body])
+      for (int j : points_on_body[body]) {
+        const ContactRow& row_i = rows_[static_cast<std::size_t>(i)];
+        const ContactRow& row_j = rows_[static_cast<std::size_t>(j)];
+        Vec3 lever_i;
+        Vec3 lever_j;
+        const double sign = side(row_i, static_cast<int>(body), lever_i) * side(row_j, static_cast<int>(body), lever_j);
+        const Mat3 mobility = inverse_mass_[body] - skew(lever_i) * inverse_inertia_[body] * skew(lever_j);
+        const Mat3 block = sign * row_i.frame.transpose() * mobility * row_j.frame;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) entries.emplace_back(3 * i + r, 3 * j + c, block(r, c));
+      }
+  problem.W.resize(3 * points, 3 * points);
+  problem.W.setFromTriplets(entries.begin(), entries.end());
+  return problem;
+}
+
+std::uint64_t state_hash(const BodyState& state) {
+  std::uint64_t hash = 1469598103934665603ULL;
+  auto mix = [&hash](double value) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &value, sizeof bits);
+    for (int byte = 0; byte < 8; ++byte) {
+      hash ^= (bits >> (8 * byte)) & 0xffU;
+      hash *= 1099511628211ULL;
+    }
+  };
+  for (std::size_t body = 0; body < state.position.size(); ++body) {
+    for (int axis = 0; axis < 3; ++axis) {
+      mix(state.position[body][axis]);
+      mix(state.velocity[body][axis]);
+      mix(state.angular_velocity[body][axis]);
+    }
+    for (int k = 0; k < 4; ++k) mix(state.orientation[body].coeffs()[k]);
+  }
+  return hash;
+}
+
+}  // namespace polyshear

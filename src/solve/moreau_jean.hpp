@@ -1,0 +1,167 @@
+#pragma once
+// Moreau-Jean time stepping of a Scene: theta-scheme, velocity-level Signorini
+// with gap anticipation and Newton restitution, Coulomb friction, all contacts
+// (walls included) solved together by nonlinear Gauss-Seidel.
+//
+// One step of length h, theta in [0.5, 1]:
+//   1. predicted configuration  q_m = q^n + (1 - theta) h v^n   (rotations by the exponential map)
+//   2. free velocities  v_free = v^n + h M^-1 (f_ext - omega x I omega), forces taken at q_m
+//      (a stress-driven wall gets f = sigma * area(q_m) along its normal)
+//   3. contact detection at q_m: gaps g_m, frames, lever arms, for every point with
+//      g_m <= max(alert distance, 4 h s_max), s_max the largest body surface speed
+//      (start or free, |v| + |omega| R): no contact can close within the step unseen
+//      unless the contacts themselves quadruple the fastest speed
+//   4. v^{n+1} = v_free + M^-1 H r, the contact laws below holding on u = H^T v^{n+1}
+//   5. q^{n+1} = q_m + theta h v^{n+1}
+// so the gap at the end of the step is g_m + theta h u_n^{n+1}. Normal law, with
+// U_n = u_n + b,  U_n >= 0, r_n >= 0, U_n r_n = 0:
+//   open, g_m > 0:  b = g_m / (theta h)  the contact may close during the step, no more
+//                   (it neither sinks nor stops short of the surface);
+//   closed g_m <= 0, or closing with restitution e > 0 (g_m + theta h u_free,n < 0):
+//                   b = e min(u_n^n, 0) + (1 - theta)/theta max(u_n^n, 0)
+//                   the first term is Newton's impact law on the velocity at the step's
+//                   start; the second, for a contact that was opening, asks only
+//                   theta u_n^{n+1} + (1 - theta) u_n^n >= 0 (its gap does not close
+//                   over the step), so that the contact's work over the step,
+//                   r_n (theta u_n^{n+1} + (1 - theta) u_n^n), is never positive:
+//                   with u^{n+1} >= 0 alone, the impulse stopping an opening contact
+//                   would do the positive work r_n (1 - theta) u_n^n. It vanishes for
+//                   theta = 1.
+// A resting contact has g_m = 0, u^n = 0, hence u^{n+1} = 0: no sinking, no bounce.
+// Overlaps already present are not pushed apart (that would inject energy); each
+// impact at speed u overlaps by (1 - theta) h |u| at most, nothing for theta = 1.
+//
+// Nothing is allocated inside step() once the contact and grid-cell counts have
+// peaked (vectors keep their capacity).
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "collide/broad_phase.hpp"
+#include "collide/contact_point.hpp"
+#include "collide/narrow_phase.hpp"
+#include "scene/scene.hpp"
+#include "solve/convergence.hpp"
+#include "solve/friction_contact.hpp"
+
+namespace polyshear {
+
+struct StepOptions {
+  double time_step = 2e-4;  // s
+  double theta = 0.5;       // in [0.5, 1]
+  Vec3 gravity = Vec3::Zero();
+  // Contact points with gap <= alert distance (raised to 4 h s_max when bodies move
+  // fast) enter the solver; the broad phase keeps pairs within alert distance +
+  // margin (its Verlet skin). Negative: 0.1 and 0.3 times the smallest particle radius.
+  double alert_distance = -1;
+  double margin = -1;
+  NlgsOptions nlgs;
+};
+
+// One contact point as the solver holds it during a step.
+struct ContactRow {
+  int body_a = -1;
+  int body_b = -1;
+  Mat3 frame;              // columns n, t1, t2
+  Vec3 lever_a;            // contact point - centre of a (q_m)
+  Vec3 lever_b;
+  LocalBlock local;        // W = F^T (M_a^-1 + M_b^-1 - [l_a] I_a^-1 [l_a] - [l_b] I_b^-1 [l_b]) F, W^-1, rho
+  double friction = 0;     // 0: normal unknown only
+  double bias = 0;         // b of the normal law
+  Vec3 free_velocity;      // local relative velocity without any impulse of this step
+  Vec3 impulse;            // (r_n, r_t1, r_t2) over the step, on body b (body a gets the opposite)
+};
+
+// What a stepper carries from one step to the next besides the scene: the clock
+// and the last step's contact identities and impulses (the warm start). With the
+// scene's state it is all a checkpoint needs for a bit-identical resume.
+struct StepperMemory {
+  double time = 0;
+  long steps = 0;
+  std::vector<ContactPoint> contacts;  // identities (bodies, feature); the rest is not used
+  std::vector<Vec3> impulses;          // [contacts] world axes, on body b
+};
+
+struct StepReport {
+  long step = 0;
+  int contact_points = 0;
+  double alert_distance = 0;  // the one used this step
+  int sweeps = 0;
+  double residual = 0;      // the convergence measure after the last sweep
+  bool converged = false;
+  bool broad_phase_rebuilt = false;
+  double detection_seconds = 0;
+  double solver_seconds = 0;  // free velocities, Delassus blocks, warm start, sweeps, update
+};
+
+class MoreauJean {
+ public:
+  // The scene's bodies must not change while it is stepped (its loading may).
+  MoreauJean(Scene& scene, const StepOptions& options);
+
+  StepReport step();
+
+  double time() const { return time_; }
+  const StepOptions& options() const { return options_; }
+  NlgsOptions& nlgs_options() { return options_.nlgs; }
+  void set_gravity(const Vec3& gravity) { options_.gravity = gravity; }
+  const std::vector<ContactPoint>& contact_points() const { return contacts_; }
+  const std::vector<ContactRow>& contact_rows() const { return rows_; }
+  const NarrowPhaseTable& narrow_phases() const { return narrow_phases_; }
+  long broad_phase_rebuilds() const { return broad_phase_.rebuild_count(); }
+  StepperMemory memory() const { return {time_, steps_, previous_contacts_, previous_impulses_}; }
+  void restore(const StepperMemory& memory);
+
+  // Mean contact force on a body over the last step (world, N).
+  Vec3 contact_force(int body) const;
+  // Largest overlap among the last step's contact points (>= 0, m).
+  double largest_overlap() const;
+
+  // The last step's contact problem, assembled (fclib's local form, for checks and
+  // for dumping problems): u = W r + q over all points, with
+  //   W_ij = sum over the bodies k that points i and j share of
+  //          s_ik s_jk F_i^T (M_k^-1 - [l_ik] I_k^-1 [l_jk]) F_j   (s = +1 on body b, -1 on a)
+  //   q_i  = free local velocity + b_i e_n,   mu_i = the pair's friction.
+  // The rows' impulses solve it to the NLGS tolerance.
+  FrictionContactProblem contact_problem() const;
+
+ private:
+  void predict_configuration();
+  double step_alert_distance() const;
+  void detect(double alert_distance);
+  void prepare_bodies();
+  void prepare_rows();
+  void warm_start();
+  StepReport solve();
+  void finish_step();
+
+  Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
+                         const std::vector<Vec3>& angular_velocity) const;
+  Vec3 point_velocity(int body, const Vec3& lever) const;
+  void apply_impulse(const ContactRow& row, const Vec3& local_impulse);
+
+  Scene& scene_;
+  StepOptions options_;
+  double time_ = 0;
+  long steps_ = 0;
+  NarrowPhaseTable narrow_phases_;
+  BroadPhase broad_phase_;
+  double alert_distance_;
+
+  // per body [bodies]
+  std::vector<Mat3> inverse_mass_;     // linear: I/m free, n n^T/m stress wall, 0 otherwise
+  std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
+  std::vector<Vec3> start_velocity_;
+  std::vector<Vec3> start_angular_velocity_;
+
+  // per contact point [points]
+  std::vector<ContactPoint> contacts_;
+  std::vector<ContactRow> rows_;
+  std::vector<ContactPoint> previous_contacts_;  // last step's identities
+  std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
+};
+
+// Deterministic 64-bit hash (FNV-1a) of the bytes of a state, for reproducibility checks.
+std::uint64_t state_hash(const BodyState& state);
+
+}  // namespace polyshear

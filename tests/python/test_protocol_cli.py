@@ -1,0 +1,97 @@
+"""deposit -> compress -> shear as a user runs them: equilibrium, kill and resume."""
+import json
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+from conftest import PROGRAM
+from outputs import text
+
+
+@pytest.fixture(scope="module")
+def compressed(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("protocol")
+    subprocess.run([PROGRAM, "deposit", "-n", "80", "--seed", "4", "-o", directory / "deposit.h5"], check=True,
+                   capture_output=True)
+    subprocess.run([PROGRAM, "compress", "-i", directory / "deposit.h5", "-o", directory / "compress.h5",
+                    "--threads", "1"], check=True, capture_output=True)
+    return directory
+
+
+def test_compressed_packing_reports_its_equilibrium(compressed):
+    with h5py.File(compressed / "compress.h5") as handle:
+        report = json.loads(text(handle["stage"].attrs["report"]))
+    assert report["relative_kinetic_energy"] <= 1e-4
+    assert report["stress_mismatch"] <= 0.01
+    assert 0.4 < report["solid_fraction"] < 0.7 and report["z"] > 3
+
+
+def shear_command(compressed, output, checkpoint_every):
+    return [str(PROGRAM), "shear", "-i", str(compressed / "compress.h5"), "-o", str(output), "--max-strain", "0.03",
+            "--snapshots", "0.02", "--series-every", "3", "--threads", "1",
+            "--checkpoint-every", str(checkpoint_every)]
+
+
+def read_result(path):
+    with h5py.File(path) as handle:
+        return {
+            "series": {name: handle["series"][name][()] for name in handle["series"]},
+            "final": handle["final/particles/position"][()],
+            "snapshot": handle["snapshots/000/contacts/force"][()],
+        }
+
+
+def test_killed_shear_resumes_to_the_same_state(compressed):
+    uninterrupted = compressed / "straight.h5"
+    subprocess.run(shear_command(compressed, uninterrupted, 1e6), check=True, capture_output=True)
+
+    resumed = compressed / "resumed.h5"
+    checkpoint = compressed / "resumed.h5.checkpoint"
+    process = subprocess.Popen(shear_command(compressed, resumed, 0.5), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not checkpoint.exists() and process.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert checkpoint.exists(), "no checkpoint was written before the run ended"
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert not resumed.exists(), "the run ended before it could be killed: make it longer"
+
+    rerun = subprocess.run(shear_command(compressed, resumed, 0.5), capture_output=True, text=True)
+    assert rerun.returncode == 0, rerun.stderr
+    assert "resuming from" in rerun.stderr
+    assert not checkpoint.exists()
+
+    straight, again = read_result(uninterrupted), read_result(resumed)
+    assert np.array_equal(straight["final"], again["final"])
+    assert np.array_equal(straight["snapshot"], again["snapshot"])
+    for name, values in straight["series"].items():
+        assert np.array_equal(values, again["series"][name]), name
+
+
+def test_a_checkpoint_of_other_settings_is_refused(compressed):
+    output = compressed / "other.h5"
+    process = subprocess.Popen(shear_command(compressed, output, 0.3), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not (compressed / "other.h5.checkpoint").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    command = shear_command(compressed, output, 0.3) + ["--velocity", "0.2"]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 1 and "made with other settings" in result.stderr
+
+
+@pytest.mark.parametrize("flags,message", [
+    (["--particles", "0"], "--particles"),
+    (["--fractions", "0.5", "0.2", "0.1"], "sum to 1"),
+    (["--initial-solid-fraction", "0.45", "-n", "300"], "could not place"),
+])
+def test_deposit_refuses_bad_settings(tmp_path, flags, message):
+    result = subprocess.run([PROGRAM, "deposit", "-o", tmp_path / "d.h5", *flags], capture_output=True, text=True)
+    assert result.returncode != 0 and message in result.stderr
+    assert not (tmp_path / "d.h5").exists()
