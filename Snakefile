@@ -13,10 +13,12 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/build.smk"
 include: "workflow/rules/shapes.smk"
 include: "workflow/rules/protocol.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
     input:
         rules.shapes_all.input,
         rules.protocol_all.input,
+        rules.figures_all.input,
     default_target: True

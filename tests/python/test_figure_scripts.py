@@ -72,3 +72,41 @@ def test_gallery_refuses_a_file_of_another_kind(tmp_path):
     (tmp_path / "x.h5").write_bytes(b"not hdf5")
     with pytest.raises(SystemExit, match="x.h5"):
         fig02_gallery.main([str(tmp_path / "x.h5"), "--output", str(tmp_path / "f.png")])
+
+
+def synthetic_shear(path, q_over_p):
+    import h5py
+    import numpy as np
+
+    epsq = np.linspace(0, 0.4, 50)
+    with h5py.File(path, "w") as handle:
+        handle.attrs["polyshear_kind"] = np.bytes_("shear")
+        series = handle.create_group("series")
+        series["epsq"] = epsq
+        series["epsp"] = 0.1 * epsq
+        series["p"] = np.full_like(epsq, 1e4)
+        series["q"] = q_over_p * 1e4 * np.ones_like(epsq)
+        series["z"] = np.full_like(epsq, 4.0)
+
+
+def test_series_figures_plot_each_sample(tmp_path):
+    import series_figures
+
+    synthetic_shear(tmp_path / "s1.h5", 0.46)
+    synthetic_shear(tmp_path / "s2.h5", 0.23)
+    table = series_figures.read_series(tmp_path / "s1.h5")
+    assert table["q_over_p"][10] == pytest.approx(0.46)
+    for figure in ("fig04", "fig05", "fig07"):
+        png = tmp_path / f"{figure}.png"
+        series_figures.main(["--sample", "S1", str(tmp_path / "s1.h5"), "--sample", "S2", str(tmp_path / "s2.h5"),
+                             "--figure", figure, "--dpi", "50", "--output", str(png)])
+        assert Image.open(png).size[0] > 100
+
+
+def test_series_figures_refuse_a_packing_file(tmp_path, polyshear):
+    import series_figures
+
+    polyshear("deposit", "-n", "20", "-o", tmp_path / "d.h5")
+    with pytest.raises(SystemExit, match="expected a 'shear' file"):
+        series_figures.main(["--sample", "S2", str(tmp_path / "d.h5"), "--figure", "fig04",
+                             "--output", str(tmp_path / "f.png")])
