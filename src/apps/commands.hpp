@@ -17,6 +17,9 @@ void add_fclib_command(CLI::App& app);
 void add_deposit_command(CLI::App& app, const Invocation& invocation);
 void add_compress_command(CLI::App& app, const Invocation& invocation);
 void add_shear_command(CLI::App& app, const Invocation& invocation);
+void add_analyze_command(CLI::App& app, const Invocation& invocation);
+void add_import_command(CLI::App& app, const Invocation& invocation);
+void add_export_command(CLI::App& app, const Invocation& invocation);
 
 // --provenance-config: validated JSON text (the study config the stage runs under)
 void add_provenance_config_option(CLI::App& command, std::string& config_json);

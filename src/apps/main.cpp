@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   polyshear::apps::add_deposit_command(app, invocation);
   polyshear::apps::add_compress_command(app, invocation);
   polyshear::apps::add_shear_command(app, invocation);
+  polyshear::apps::add_analyze_command(app, invocation);
+  polyshear::apps::add_import_command(app, invocation);
+  polyshear::apps::add_export_command(app, invocation);
   polyshear::apps::add_inspect_command(app);
   polyshear::apps::add_fclib_command(app);
 

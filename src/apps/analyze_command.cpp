@@ -1,0 +1,176 @@
+// polyshear analyze: the paper's micromechanical quantities at every snapshot of a
+// shear file, as CSV tables for the figure scripts.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "analyze/anisotropy.hpp"
+#include "analyze/contact_classes.hpp"
+#include "analyze/force_pdf.hpp"
+#include "analyze/network.hpp"
+#include "analyze/stress.hpp"
+#include "apps/commands.hpp"
+#include "io/shear_file.hpp"
+
+namespace polyshear::apps {
+namespace {
+
+struct AnalyzeOptions {
+  std::string input;
+  std::string snapshots_csv;
+  std::string angular_csv;
+  std::string pdf_csv;
+  int angular_bins = 40;
+  int pdf_bins = 40;
+  std::string config = "{}";
+};
+
+// Contact points of one pair are adjacent in a snapshot (the engine emits them by
+// identity); their forces are summed into one contact on the pair's branch vector.
+// A wall contact becomes (particle, wall id N + k) with the branch from the
+// particle's centre to the mean contact point and the force on the wall.
+analyze::ContactSet contact_set(const Snapshot& snapshot) {
+  const auto& contacts = snapshot.contacts;
+  const auto& position = snapshot.packing.scene.state.position;
+  const int particles = snapshot.packing.particles;
+  analyze::ContactSet set;
+  set.particle_count = particles;
+  set.volume = box_of(snapshot.packing).volume();
+  std::size_t first = 0;
+  while (first < contacts.gap.size()) {
+    std::size_t end = first + 1;
+    while (end < contacts.gap.size() && contacts.body_a[end] == contacts.body_a[first] &&
+           contacts.body_b[end] == contacts.body_b[first])
+      ++end;
+    Vec3 force_on_b = Vec3::Zero(), point = Vec3::Zero();
+    for (std::size_t k = first; k < end; ++k) {
+      force_on_b += contacts.force[k];
+      point += contacts.point[k];
+    }
+    point /= double(end - first);
+    const int a = contacts.body_a[first], b = contacts.body_b[first];
+    const int points = static_cast<int>(std::min<std::size_t>(end - first, 3));
+    if (a >= 0 && b >= 0) {
+      set.add(a, b, position[std::size_t(b)] - position[std::size_t(a)], force_on_b, points);
+    } else if (a >= 0) {
+      set.add(a, particles - 1 - b, point - position[std::size_t(a)], force_on_b, points, true);
+    } else if (b >= 0) {
+      set.add(b, particles - 1 - a, point - position[std::size_t(b)], -force_on_b, points, true);
+    }
+    first = end;
+  }
+  return set;
+}
+
+// the series row nearest to the snapshot's step, for its eps_q and eps_p
+const SeriesRow& nearest_row(const std::vector<SeriesRow>& series, long step) {
+  const SeriesRow* best = &series.front();
+  for (const auto& row : series)
+    if (std::abs(row.step - step) < std::abs(best->step - step)) best = &row;
+  return *best;
+}
+
+template <class Fit>
+double fit_or_nan(Fit fit) {
+  try {
+    return fit();
+  } catch (const std::invalid_argument&) {
+    return NAN;  // too few populated bins in a small sample: reported as missing
+  }
+}
+
+struct SnapshotAnalysis {
+  std::string row;      // one line of the snapshots table
+  std::string angular;  // lines of the angular table
+  std::string pdf;      // lines of the pdf table
+};
+
+SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, const SeriesRow& series,
+                                  const AnalyzeOptions& options) {
+  const auto set = contact_set(snapshot);
+  set.validate();
+  const auto stress = analyze::stress_invariants(analyze::stress_tensor(set));
+  const auto boundary = analyze::stress_invariants(analyze::stress_tensor(set, analyze::StressScope::all_contacts));
+  const auto network = analyze::connectivity(set);
+  const auto angular = analyze::angular_functions(set, options.angular_bins);
+  const auto tensors = analyze::anisotropies_from_tensors(analyze::fabric_tensors(set, angular), set.compression_axis);
+  const auto fits = analyze::anisotropies_from_harmonic_fit(angular);
+  const auto forces = analyze::normalized_normal_forces(set);
+  const auto pdf = analyze::histogram(forces, analyze::linear_bins(0, 6, options.pdf_bins));
+  const auto log_pdf = analyze::histogram(forces, analyze::log_bins(1e-3, 10, options.pdf_bins));
+  const double beta = fit_or_nan([&] { return analyze::fit_exponential_tail(pdf).beta; });
+  const double alpha = fit_or_nan([&] { return analyze::fit_power_law(log_pdf, 1e-2).alpha; });
+  const auto classes = analyze::class_statistics(set);
+
+  SnapshotAnalysis out;
+  std::ostringstream row;
+  row.precision(10);
+  row << index << ',' << snapshot.vertical_strain << ',' << series.epsq << ',' << series.epsp << ',' << stress.p << ','
+      << stress.q << ',' << stress.q_over_p << ',' << boundary.p << ',' << boundary.q_over_p << ',' << network.z << ','
+      << network.rattler_fraction << ',' << tensors.a << ',' << tensors.a_l << ',' << tensors.a_n << ',' << tensors.a_t
+      << ',' << fits.a << ',' << fits.a_l << ',' << fits.a_n << ',' << fits.a_t << ','
+      << analyze::stress_force_fabric_prediction(tensors) << ',' << analyze::weak_fraction(forces) << ',' << beta
+      << ',' << alpha << ',' << classes.proportion[0] << ',' << classes.proportion[1] << ',' << classes.proportion[2]
+      << '\n';
+  out.row = row.str();
+  std::ostringstream angular_rows;
+  angular_rows.precision(10);
+  for (int k = 0; k < angular.bins(); ++k)
+    angular_rows << index << ',' << series.epsq << ',' << angular.theta(k) << ',' << angular.density[std::size_t(k)]
+                 << ',' << angular.mean_length[std::size_t(k)] << ',' << angular.mean_normal_force[std::size_t(k)] << ','
+                 << angular.mean_orthoradial_force[std::size_t(k)] << '\n';
+  out.angular = angular_rows.str();
+  std::ostringstream pdf_rows;
+  pdf_rows.precision(10);
+  for (std::size_t k = 0; k < pdf.counts.size(); ++k)
+    pdf_rows << index << ',' << series.epsq << ",linear," << pdf.bins.centers[k] << ',' << pdf.density[k] << '\n';
+  for (std::size_t k = 0; k < log_pdf.counts.size(); ++k)
+    pdf_rows << index << ',' << series.epsq << ",log," << log_pdf.bins.centers[k] << ',' << log_pdf.density[k] << '\n';
+  out.pdf = pdf_rows.str();
+  return out;
+}
+
+void run_analyze(const AnalyzeOptions& options, const Invocation& invocation) {
+  const auto shear = read_shear(options.input);
+  if (shear.record.snapshots.empty()) throw std::runtime_error(options.input + ": holds no snapshot to analyze");
+  if (shear.record.series.empty()) throw std::runtime_error(options.input + ": holds no time series");
+  const std::string header = provenance_comment({invocation.command_line, options.config, 0});
+  std::string rows = header +
+                     "snapshot,vertical_strain,epsq,epsp,p,q,q_over_p,wall_p,wall_q_over_p,z,rattler_fraction,a,a_l,"
+                     "a_n,a_t,a_fit,a_l_fit,a_n_fit,a_t_fit,prediction,weak_fraction,beta,alpha,k_s,k_d,k_t\n";
+  std::string angular = header + "snapshot,epsq,theta,P,mean_length,mean_fn,mean_ft\n";
+  std::string pdf = header + "snapshot,epsq,bins,f,density\n";
+  for (std::size_t k = 0; k < shear.record.snapshots.size(); ++k) {
+    const auto& snapshot = shear.record.snapshots[k];
+    const auto result = analyze_snapshot(k, snapshot, nearest_row(shear.record.series, snapshot.step), options);
+    rows += result.row;
+    angular += result.angular;
+    pdf += result.pdf;
+  }
+  h5::write_text_atomically(options.snapshots_csv, rows);
+  if (!options.angular_csv.empty()) h5::write_text_atomically(options.angular_csv, angular);
+  if (!options.pdf_csv.empty()) h5::write_text_atomically(options.pdf_csv, pdf);
+  spdlog::info("analyzed {} snapshots of {} -> {}", shear.record.snapshots.size(), options.input, options.snapshots_csv);
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app, const Invocation& invocation) {
+  auto options = std::make_shared<AnalyzeOptions>();
+  auto* command = app.add_subcommand("analyze", "stress, coordination, fabric and force anisotropies, force pdfs "
+                                                "and contact classes at every snapshot of a shear file");
+  command->add_option("input", options->input, "shear file (HDF5)")->required()->check(CLI::ExistingFile);
+  command->add_option("--snapshots", options->snapshots_csv, "per-snapshot table (CSV)")->required();
+  command->add_option("--angular", options->angular_csv, "angular functions P, <l>, <fn>, <ft> per snapshot (CSV)");
+  command->add_option("--pdf", options->pdf_csv, "pdf of fn/<fn> per snapshot, linear and log bins (CSV)");
+  command->add_option("--angular-bins", options->angular_bins, "equal-solid-angle bins in cos(theta)")
+      ->check(CLI::Range(2, 10000))
+      ->capture_default_str();
+  command->add_option("--pdf-bins", options->pdf_bins, "bins of the force pdfs")->check(CLI::Range(2, 10000))->capture_default_str();
+  add_provenance_config_option(*command, options->config);
+  command->callback([options, &invocation] { run_analyze(*options, invocation); });
+}
+
+}  // namespace polyshear::apps

@@ -1,0 +1,51 @@
+#pragma once
+// CSV interchange with other programs: sphere packings read from a table of
+// centres and diameters, and packings, contact snapshots and shear series written
+// as tables. Column layouts in docs/file-formats.md, "CSV exports".
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/shear_file.hpp"
+
+namespace polyshear {
+
+// One sphere of an imported table, with where it came from (for messages).
+struct SphereRow {
+  long line = 0;  // 1-based line of the file
+  long row = 0;   // 1-based data row (the header and comment lines not counted)
+  Vec3 centre = Vec3::Zero();
+  double diameter = 0;
+  Quat orientation = Quat::Identity();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+};
+
+// Reads a particle table: optional leading '#' comment lines, a header naming the
+// columns, one row per sphere. Required columns x,y,z,d; optional qw,qx,qy,qz
+// (all four), vx,vy,vz and wx,wy,wz (all three), and particle (ignored), so that a
+// particles table written by particles_csv reads back. Throws std::runtime_error
+// naming the file, the line and data row and what is wrong.
+std::vector<SphereRow> read_sphere_table(const std::filesystem::path& path);
+
+struct SphereImport {
+  Box box;                         // the six wall planes; lo < hi on every axis
+  double density = 2700;           // kg/m^3
+  double overlap_tolerance = 1e-9; // m, for particle-particle and particle-wall overlaps
+  double wall_mass_factor = 1;     // as in deposit: factor x mean particle mass x N^(2/3)
+};
+
+// The packing of the rows in the box, laid out as deposit lays out its own:
+// particles 0..N-1 in table order (material 0), the six walls (material 1), all
+// laws frictionless. Throws std::runtime_error naming the row(s) of `path` for a
+// sphere outside the box or two overlapping spheres.
+Packing packing_from_spheres(const std::vector<SphereRow>& rows, const SphereImport& import,
+                             const std::filesystem::path& path);
+
+// Tables as text; `head` (the '# ' provenance lines) is written first.
+std::string particles_csv(const Packing& packing, const std::string& head);
+// `time_step` turns the stored impulses into the local forces fn, ft1, ft2.
+std::string contacts_csv(const ContactSnapshot& contacts, double time_step, const std::string& head);
+std::string series_csv(const std::vector<SeriesRow>& series, const std::string& head);
+
+}  // namespace polyshear
