@@ -110,3 +110,20 @@ def test_series_figures_refuse_a_packing_file(tmp_path, polyshear):
     with pytest.raises(SystemExit, match="expected a 'shear' file"):
         series_figures.main(["--sample", "S2", str(tmp_path / "d.h5"), "--figure", "fig04",
                              "--output", str(tmp_path / "f.png")])
+
+
+def test_anisotropy_figures_from_a_snapshot_table(tmp_path):
+    import anisotropy_figures
+
+    table = pd.DataFrame({"epsq": [0.1, 0.2], "q_over_p": [0.3, 0.28], "a": [0.1, 0.12], "a_l": [0.01, 0.02],
+                          "a_n": [0.4, 0.35], "a_t": [0.1, 0.09], "prediction": [0.24, 0.232]})
+    (tmp_path / "s2.csv").write_text(HEADER + table.to_csv(index=False))
+    for figure in ("fig12", "fig13"):
+        png = tmp_path / f"{figure}.png"
+        anisotropy_figures.main(["--sample", "S2", str(tmp_path / "s2.csv"), "--figure", figure, "--dpi", "50",
+                                 "--output", str(png)])
+        assert Image.open(png).size[0] > 100
+    (tmp_path / "bad.csv").write_text("epsq,a\n0,1\n")
+    with pytest.raises(SystemExit, match="missing columns"):
+        anisotropy_figures.main(["--sample", "S2", str(tmp_path / "bad.csv"), "--figure", "fig12",
+                                 "--output", str(png)])

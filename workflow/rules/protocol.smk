@@ -60,3 +60,42 @@ rule shear:
 rule protocol_all:
     input:
         expand(f"{RESULTS}/{{sample}}/shear.h5", sample=SAMPLES),
+        expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=SAMPLES),
+        expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+
+
+rule series_table:
+    input:
+        program=POLYSHEAR,
+        shear=f"{RESULTS}/{{sample}}/shear.h5",
+    output:
+        f"{RESULTS}/tables/{{sample}}_series.csv",
+    log:
+        f"{LOGS}/{{sample}}/series_table.log",
+    benchmark:
+        f"{BENCHMARKS}/{{sample}}/series_table.tsv"
+    threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        "{input.program} export {input.shear} --series {output} > {log} 2>&1"
+
+
+rule analyze:
+    input:
+        program=POLYSHEAR,
+        shear=f"{RESULTS}/{{sample}}/shear.h5",
+    output:
+        snapshots=f"{RESULTS}/tables/{{sample}}_snapshots.csv",
+        angular=f"{RESULTS}/tables/{{sample}}_angular.csv",
+        pdf=f"{RESULTS}/tables/{{sample}}_force_pdf.csv",
+    log:
+        f"{LOGS}/{{sample}}/analyze.log",
+    benchmark:
+        f"{BENCHMARKS}/{{sample}}/analyze.tsv"
+    threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        "{input.program} analyze {input.shear} --snapshots {output.snapshots}"
+        " --angular {output.angular} --pdf {output.pdf} > {log} 2>&1"
