@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
   const int particles = argc > 1 ? std::atoi(argv[1]) : 10000;
   const int settle_steps = argc > 2 ? std::atoi(argv[2]) : 500;
   const int timed_steps = argc > 3 ? std::atoi(argv[3]) : 200;
+  if (argc > 4 || particles < 1 || settle_steps < 0 || timed_steps < 1) {
+    std::fprintf(stderr, "usage: polyshear_bench [particles >= 1] [settle steps >= 0] [timed steps >= 1]\n");
+    return 2;
+  }
   std::array<int, 6> walls{};
   Scene scene = confined_packing(particles, walls);
   StepOptions options;
