@@ -22,6 +22,7 @@ struct AnalyzeOptions {
   std::string snapshots_csv;
   std::string angular_csv;
   std::string pdf_csv;
+  std::string connectivity_csv;
   int angular_bins = 40;
   int pdf_bins = 40;
   std::string config = "{}";
@@ -85,6 +86,7 @@ struct SnapshotAnalysis {
   std::string row;      // one line of the snapshots table
   std::string angular;  // lines of the angular table
   std::string pdf;      // lines of the pdf table
+  std::string connectivity;  // lines of the P(c) table
 };
 
 SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, const SeriesRow& series,
@@ -129,6 +131,11 @@ SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, c
   for (std::size_t k = 0; k < log_pdf.counts.size(); ++k)
     pdf_rows << index << ',' << series.epsq << ",log," << log_pdf.bins.centers[k] << ',' << log_pdf.density[k] << '\n';
   out.pdf = pdf_rows.str();
+  std::ostringstream connectivity_rows;
+  connectivity_rows.precision(10);
+  for (std::size_t c = 0; c < network.p_of_c.size(); ++c)
+    connectivity_rows << index << ',' << series.epsq << ',' << c << ',' << network.p_of_c[c] << '\n';
+  out.connectivity = connectivity_rows.str();
   return out;
 }
 
@@ -142,16 +149,19 @@ void run_analyze(const AnalyzeOptions& options, const Invocation& invocation) {
                      "a_n,a_t,a_fit,a_l_fit,a_n_fit,a_t_fit,prediction,weak_fraction,beta,alpha,k_s,k_d,k_t\n";
   std::string angular = header + "snapshot,epsq,theta,P,mean_length,mean_fn,mean_ft\n";
   std::string pdf = header + "snapshot,epsq,bins,f,density\n";
+  std::string connectivity = header + "snapshot,epsq,c,P\n";
   for (std::size_t k = 0; k < shear.record.snapshots.size(); ++k) {
     const auto& snapshot = shear.record.snapshots[k];
     const auto result = analyze_snapshot(k, snapshot, nearest_row(shear.record.series, snapshot.step), options);
     rows += result.row;
     angular += result.angular;
     pdf += result.pdf;
+    connectivity += result.connectivity;
   }
   h5::write_text_atomically(options.snapshots_csv, rows);
   if (!options.angular_csv.empty()) h5::write_text_atomically(options.angular_csv, angular);
   if (!options.pdf_csv.empty()) h5::write_text_atomically(options.pdf_csv, pdf);
+  if (!options.connectivity_csv.empty()) h5::write_text_atomically(options.connectivity_csv, connectivity);
   spdlog::info("analyzed {} snapshots of {} -> {}", shear.record.snapshots.size(), options.input, options.snapshots_csv);
 }
 
@@ -165,6 +175,8 @@ void add_analyze_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--snapshots", options->snapshots_csv, "per-snapshot table (CSV)")->required();
   command->add_option("--angular", options->angular_csv, "angular functions P, <l>, <fn>, <ft> per snapshot (CSV)");
   command->add_option("--pdf", options->pdf_csv, "pdf of fn/<fn> per snapshot, linear and log bins (CSV)");
+  command->add_option("--connectivity", options->connectivity_csv,
+                      "P(c), the fraction of non-rattlers with c force-bearing contacts, per snapshot (CSV)");
   command->add_option("--angular-bins", options->angular_bins, "equal-solid-angle bins in cos(theta)")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();

@@ -89,6 +89,7 @@ rule analyze:
         snapshots=f"{RESULTS}/tables/{{sample}}_snapshots.csv",
         angular=f"{RESULTS}/tables/{{sample}}_angular.csv",
         pdf=f"{RESULTS}/tables/{{sample}}_force_pdf.csv",
+        connectivity=f"{RESULTS}/tables/{{sample}}_connectivity.csv",
     log:
         f"{LOGS}/{{sample}}/analyze.log",
     benchmark:
@@ -98,4 +99,4 @@ rule analyze:
         "../envs/polyshear.yaml"
     shell:
         "{input.program} analyze {input.shear} --snapshots {output.snapshots}"
-        " --angular {output.angular} --pdf {output.pdf} > {log} 2>&1"
+        " --angular {output.angular} --pdf {output.pdf} --connectivity {output.connectivity} > {log} 2>&1"
