@@ -14,6 +14,7 @@ include: "workflow/rules/build.smk"
 include: "workflow/rules/shapes.smk"
 include: "workflow/rules/protocol.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/renderings.smk"
 
 
 rule all:
