@@ -22,4 +22,5 @@ rule all:
         rules.shapes_all.input,
         rules.protocol_all.input,
         rules.figures_all.input,
+        rules.renderings_all.input,
     default_target: True
