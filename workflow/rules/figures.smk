@@ -27,7 +27,7 @@ rule series_figure:
 
 rule figures_all:
     input:
-        expand(f"{RESULTS}/figures/{{figure}}.{{ext}}", figure=["fig04", "fig05", "fig07", "fig12", "fig13"], ext=["png", "pdf"]),
+        expand(f"{RESULTS}/figures/{{figure}}.{{ext}}", figure=["fig04", "fig05", "fig06", "fig07", "fig08", "fig11", "fig12", "fig13", "fig15"], ext=["png", "pdf"]),
 
 
 rule anisotropy_figure:
@@ -51,3 +51,99 @@ rule anisotropy_figure:
         "../envs/figures.yaml"
     script:
         "../scripts/anisotropy_figures.py"
+
+
+# Figures 6 (stress-dilatancy), 8 (P(c)), 11 (polar plots) and 15 (force pdfs), from
+# the tables of protocol.smk, every sample on one plot.
+
+
+rule stress_dilatancy_figure:
+    input:
+        expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig06",
+    params:
+        samples=SAMPLES,
+        # half-width in eps_q of the least-squares window for sin psi = d eps_p/d eps_q
+        window=0.02,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig06_stress_dilatancy.py"
+
+
+rule connectivity_figure:
+    input:
+        expand(f"{RESULTS}/tables/{{sample}}_connectivity.csv", sample=SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig08",
+    params:
+        samples=SAMPLES,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig08_connectivity.py"
+
+
+rule polar_figure:
+    input:
+        angular=expand(f"{RESULTS}/tables/{{sample}}_angular.csv", sample=SAMPLES),
+        snapshots=expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig11",
+    params:
+        samples=SAMPLES,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig11_polar.py"
+
+
+rule force_pdf_figure:
+    input:
+        force_pdf=expand(f"{RESULTS}/tables/{{sample}}_force_pdf.csv", sample=SAMPLES),
+        snapshots=expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig15",
+    params:
+        samples=SAMPLES,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig15_force_pdf.py"
