@@ -9,23 +9,16 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 COLUMNS = ["epsq", "q_over_p", "a", "a_l", "a_n", "a_t", "prediction"]
 MARKERS = {"S1": "o", "S2": "s"}
 
 
 def read_snapshots(path):
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the snapshot table ({error})")
-    missing = [column for column in COLUMNS if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
+    table = read_table(path, COLUMNS, "snapshot")
     return table.sort_values("epsq")
 
 

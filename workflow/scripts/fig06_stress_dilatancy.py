@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 COLUMNS = ["epsq", "epsp", "p", "q"]
 STYLE = {"S1": dict(color="C3", marker="o", label="S1 (polyhedra)"),
@@ -33,15 +33,7 @@ DEFAULT_WINDOW = 0.02
 
 
 def read_series(path):
-    if not Path(path).is_file():
-        raise SystemExit(f"error: {path}: no such file")
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the series table ({error})")
-    missing = [column for column in COLUMNS if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
+    table = read_table(path, COLUMNS, "series")
     table = table[COLUMNS].apply(pd.to_numeric, errors="coerce").dropna()
     if table.empty:
         raise SystemExit(f"error: {path}: the series is empty")

@@ -13,23 +13,10 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 COLUMNS = ["snapshot", "epsq", "c", "P"]
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
-
-
-def read_table(path, columns, what):
-    if not Path(path).is_file():
-        raise SystemExit(f"error: {path}: no such file")
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the {what} table ({error})")
-    missing = [column for column in columns if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
-    return table
 
 
 def last_connectivity(path):

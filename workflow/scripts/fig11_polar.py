@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 ANGULAR = ["snapshot", "epsq", "theta", "P", "mean_length", "mean_fn", "mean_ft"]
 SNAPSHOT = ["snapshot", "epsq", "a_fit", "a_n_fit", "a_t_fit", "a_l_fit"]
@@ -39,17 +39,9 @@ PANELS = [("P", r"$P_\Omega(\theta)$"), ("mean_fn", r"$\langle f_n\rangle(\theta
           ("mean_ft", r"$|\langle f_t\rangle(\theta)|$"), ("mean_length", r"$\langle \ell\rangle(\theta)$")]
 
 
-def read_table(path, columns, what):
-    if not Path(path).is_file():
-        raise SystemExit(f"error: {path}: no such file")
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the {what} table ({error})")
-    missing = [column for column in columns if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
-    table = table[columns].apply(pd.to_numeric, errors="coerce").dropna(subset=["snapshot"])
+def numeric_table(path, columns, what):
+    table = read_table(path, columns, what)[columns].apply(pd.to_numeric, errors="coerce")
+    table = table.dropna(subset=["snapshot"])
     if table.empty:
         raise SystemExit(f"error: {path}: the {what} table is empty")
     return table
@@ -57,8 +49,8 @@ def read_table(path, columns, what):
 
 def last_snapshot(angular_path, snapshots_path):
     """The angular bins of the last snapshot and that snapshot's row of the snapshot table."""
-    angular = read_table(angular_path, ANGULAR, "angular")
-    snapshots = read_table(snapshots_path, SNAPSHOT, "snapshot")
+    angular = numeric_table(angular_path, ANGULAR, "angular")
+    snapshots = numeric_table(snapshots_path, SNAPSHOT, "snapshot")
     index = angular["snapshot"].max()
     bins = angular[angular["snapshot"] == index].sort_values("theta")
     row = snapshots[snapshots["snapshot"] == index]

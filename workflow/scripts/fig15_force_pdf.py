@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 PDF = ["snapshot", "epsq", "bins", "f", "density"]
 SNAPSHOT = ["snapshot", "epsq", "beta", "alpha"]
@@ -34,17 +34,8 @@ STYLE = {"S1": dict(color="C3", marker="o", label="S1 (polyhedra)"),
          "S2": dict(color="C0", marker="s", label="S2 (spheres)")}
 
 
-def read_table(path, columns, what, numeric):
-    if not Path(path).is_file():
-        raise SystemExit(f"error: {path}: no such file")
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the {what} table ({error})")
-    missing = [column for column in columns if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
-    table = table[columns].copy()
+def numeric_table(path, columns, what, numeric):
+    table = read_table(path, columns, what)[columns].copy()
     for column in numeric:
         table[column] = pd.to_numeric(table[column], errors="coerce")
     table = table.dropna(subset=["snapshot"])
@@ -56,8 +47,8 @@ def read_table(path, columns, what, numeric):
 def last_pdf(pdf_path, snapshots_path):
     """The pdf rows of the last snapshot, with finite positive f and density, and that
     snapshot's row of the snapshot table."""
-    pdf = read_table(pdf_path, PDF, "force pdf", ["snapshot", "epsq", "f", "density"])
-    snapshots = read_table(snapshots_path, SNAPSHOT, "snapshot", SNAPSHOT)
+    pdf = numeric_table(pdf_path, PDF, "force pdf", ["snapshot", "epsq", "f", "density"])
+    snapshots = numeric_table(snapshots_path, SNAPSHOT, "snapshot", SNAPSHOT)
     index = pdf["snapshot"].max()
     rows = pdf[pdf["snapshot"] == index]
     rows = rows[np.isfinite(rows["f"]) & np.isfinite(rows["density"]) & (rows["f"] > 0) & (rows["density"] > 0)]

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import h5py
+import pandas as pd
 
 
 def text(value):
@@ -44,6 +45,22 @@ def provenance_of_h5(path):
     except OSError as error:
         raise SystemExit(f"error: {path}: not a readable HDF5 file ({error})")
     return {key: text(value) for key, value in attrs.items()}
+
+
+def read_table(path, columns, what):
+    """A polyshear CSV table holding at least `columns` (its '# ' provenance lines
+    skipped), or a one-line SystemExit naming the file and what is wrong."""
+    path = Path(path)
+    if not path.is_file():
+        raise SystemExit(f"error: {path}: no such file")
+    try:
+        table = pd.read_csv(path, comment="#")
+    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
+        raise SystemExit(f"error: {path}: cannot read the {what} table ({error})")
+    missing = [column for column in columns if column not in table.columns]
+    if missing:
+        raise SystemExit(f"error: {path}: missing columns {missing}")
+    return table
 
 
 def provenance_of_csv(path):

@@ -7,20 +7,14 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import csv_comment, provenance_of_csv, run, write_text  # noqa: E402
+from outputs import csv_comment, provenance_of_csv, read_table, run, write_text  # noqa: E402
 
 QUANTITIES = ["vertices", "faces", "edges", "elongation", "flatness", "sphericity", "volume", "surface_area"]
 COUNTS = {"vertices", "faces", "edges"}
 
 
 def read_shapes(path):
-    try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise SystemExit(f"error: {path}: cannot read the shape table ({error})")
-    missing = [column for column in QUANTITIES if column not in table.columns]
-    if missing:
-        raise SystemExit(f"error: {path}: missing columns {missing}")
+    table = read_table(path, QUANTITIES, "shape")
     if table.empty:
         raise SystemExit(f"error: {path}: no shapes")
     return table
