@@ -65,14 +65,6 @@ std::string compression_report(const Packing& packing, const MoreauJean& stepper
   return report.dump();
 }
 
-void check_state(const Packing& packing, const MoreauJean& stepper) {
-  for (int body = 0; body < packing.scene.body_count(); ++body)
-    if (!packing.scene.state.position[std::size_t(body)].allFinite() ||
-        !packing.scene.state.velocity[std::size_t(body)].allFinite())
-      throw std::runtime_error("the state became non-finite (NaN or inf) at t = " + std::to_string(stepper.time()) +
-                               " s, body " + std::to_string(body) + "; try a smaller --dt");
-}
-
 void run_compress(const CompressOptions& options, const Invocation& invocation) {
   PackingStage previous;
   auto packing = read_packing(options.input, &previous);
@@ -87,7 +79,7 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
     auto report = stepper.step();
     ++state.steps;
     if (state.steps % params.check_every != 0) continue;
-    check_state(packing, stepper);
+    check_finite_state(packing, stepper.time());
     update_compression(packing, stepper, params, state);
     progress.report(fmt::format("t {:.3f} s  solid fraction {:.4f}  Ek/(s0 d^3) {:.2e}  stress mismatch {:.2f}%  "
                                 "sweeps {}  {:.0f} steps/s",

@@ -43,15 +43,6 @@ std::string settings_of(const ShearOptions& options, const StepOptions& step) {
 
 std::filesystem::path checkpoint_path(const std::string& output) { return output + ".checkpoint"; }
 
-void check_finite(const Packing& packing, double time) {
-  for (int body = 0; body < packing.scene.body_count(); ++body)
-    if (!packing.scene.state.position[std::size_t(body)].allFinite() ||
-        !packing.scene.state.velocity[std::size_t(body)].allFinite())
-      throw std::runtime_error(fmt::format("the state became non-finite (NaN or inf) at t = {} s, body {}; try a "
-                                           "smaller --dt",
-                                           time, body));
-}
-
 struct ShearRun {
   Packing packing;
   ShearRecord record;
@@ -105,7 +96,7 @@ void run_shear(const ShearOptions& options, const Invocation& invocation) {
     const ShearReference& reference = run.record.reference;
     strain = (reference.extent.z() - box_of(run.packing).extent().z()) / reference.extent.z();
     const bool last = strain >= params.max_strain;
-    if (report.step % 100 == 0 || last) check_finite(run.packing, stepper.time());
+    if (report.step % 100 == 0 || last) check_finite_state(run.packing, stepper.time());
     if ((report.step + 1) % options.series_every == 0 || last)
       run.record.series.push_back(measure_shear(run.packing, stepper, report, reference, params));
     while (run.next_snapshot < targets.size() && strain >= targets[run.next_snapshot]) {
