@@ -15,6 +15,7 @@ include: "workflow/rules/shapes.smk"
 include: "workflow/rules/protocol.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/renderings.smk"
+include: "workflow/rules/tables.smk"
 
 
 rule all:
@@ -23,4 +24,5 @@ rule all:
         rules.protocol_all.input,
         rules.figures_all.input,
         rules.renderings_all.input,
+        rules.tables_all.input,
     default_target: True

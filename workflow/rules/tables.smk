@@ -1,0 +1,36 @@
+# The reproduction table: every number the paper states beside ours, from the tables
+# of protocol.smk and shapes.smk. A sample not in SAMPLES (S1 today) keeps its rows,
+# with `ours` empty and the reason in the note.
+
+
+rule reproduction_table:
+    input:
+        series=expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=SAMPLES),
+        snapshots=expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+        connectivity=expand(f"{RESULTS}/tables/{{sample}}_connectivity.csv", sample=SAMPLES),
+        packing=expand(f"{RESULTS}/{{sample}}/compress.h5", sample=SAMPLES),
+        shapes=f"{RESULTS}/tables/shape_statistics.csv",
+    output:
+        csv=f"{RESULTS}/tables/reproduction.csv",
+        markdown=f"{RESULTS}/tables/reproduction.md",
+    params:
+        samples=SAMPLES,
+        study=STUDY,
+        # critical state: the mean over the rows with eps_q >= this fraction of the test's largest eps_q
+        critical_fraction=0.75,
+        # half-width in eps_q of the psi estimator, as the stress_dilatancy_figure rule's
+        window=0.02,
+    log:
+        f"{LOGS}/reproduction_table.log",
+    benchmark:
+        f"{BENCHMARKS}/reproduction_table.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/reproduction_table.py"
+
+
+rule tables_all:
+    input:
+        rules.reproduction_table.output,
