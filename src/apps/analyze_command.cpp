@@ -2,6 +2,7 @@
 // shear file, as CSV tables for the figure scripts.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -24,7 +25,7 @@ struct AnalyzeOptions {
   std::string pdf_csv;
   std::string connectivity_csv;
   int angular_bins = 40;
-  int pdf_bins = 40;
+  int pdf_bins = 0;  // 0: chosen from the number of contacts
   std::string config = "{}";
 };
 
@@ -32,6 +33,9 @@ struct AnalyzeOptions {
 // identity); their forces are summed into one contact on the pair's branch vector.
 // A wall contact becomes (particle, wall id N + k) with the branch from the
 // particle's centre to the mean contact point and the force on the wall.
+// Pairs the detection kept within the alert distance but that carry no normal
+// impulse are not contacts of the rigid packing and are left out: counted, they
+// would dilute the fabric and put a spike at f = 0 in the force pdfs.
 analyze::ContactSet contact_set(const Snapshot& snapshot) {
   const auto& contacts = snapshot.contacts;
   const auto& position = snapshot.packing.scene.state.position;
@@ -46,9 +50,15 @@ analyze::ContactSet contact_set(const Snapshot& snapshot) {
            contacts.body_b[end] == contacts.body_b[first])
       ++end;
     Vec3 force_on_b = Vec3::Zero(), point = Vec3::Zero();
+    double normal_impulse = 0;
     for (std::size_t k = first; k < end; ++k) {
       force_on_b += contacts.force[k];
       point += contacts.point[k];
+      normal_impulse += contacts.impulse[k][0];
+    }
+    if (normal_impulse <= 0) {
+      first = end;
+      continue;
     }
     point /= double(end - first);
     const int a = contacts.body_a[first], b = contacts.body_b[first];
@@ -100,8 +110,12 @@ SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, c
   const auto tensors = analyze::anisotropies_from_tensors(analyze::fabric_tensors(set, angular), set.compression_axis);
   const auto fits = analyze::anisotropies_from_harmonic_fit(angular);
   const auto forces = analyze::normalized_normal_forces(set);
-  const auto pdf = analyze::histogram(forces, analyze::linear_bins(0, 6, options.pdf_bins));
-  const auto log_pdf = analyze::histogram(forces, analyze::log_bins(1e-3, 10, options.pdf_bins));
+  // the fits keep bins of at least 10 values: a small sample gets fewer, wider bins
+  // (about 25 contacts a bin, 8 to 40 bins) so that they have some to fit
+  const int pdf_bins = options.pdf_bins > 0 ? options.pdf_bins
+                                            : std::clamp(static_cast<int>(forces.size() / 25), 8, 40);
+  const auto pdf = analyze::histogram(forces, analyze::linear_bins(0, 6, pdf_bins));
+  const auto log_pdf = analyze::histogram(forces, analyze::log_bins(1e-3, 10, pdf_bins));
   const double beta = fit_or_nan([&] { return analyze::fit_exponential_tail(pdf).beta; });
   const double alpha = fit_or_nan([&] { return analyze::fit_power_law(log_pdf, 1e-2).alpha; });
   const auto classes = analyze::class_statistics(set);
@@ -180,7 +194,9 @@ void add_analyze_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--angular-bins", options->angular_bins, "equal-solid-angle bins in cos(theta)")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
-  command->add_option("--pdf-bins", options->pdf_bins, "bins of the force pdfs")->check(CLI::Range(2, 10000))->capture_default_str();
+  command->add_option("--pdf-bins", options->pdf_bins, "bins of the force pdfs; 0: contacts / 25, within 8..40")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_analyze(*options, invocation); });
 }
