@@ -16,6 +16,7 @@ include: "workflow/rules/protocol.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/renderings.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -25,4 +26,5 @@ rule all:
         rules.figures_all.input,
         rules.renderings_all.input,
         rules.tables_all.input,
+        rules.report.output,
     default_target: True

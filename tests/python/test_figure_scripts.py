@@ -127,3 +127,19 @@ def test_anisotropy_figures_from_a_snapshot_table(tmp_path):
     with pytest.raises(SystemExit, match="missing columns"):
         anisotropy_figures.main(["--sample", "S2", str(tmp_path / "bad.csv"), "--figure", "fig12",
                                  "--output", str(png)])
+
+
+def test_report_embeds_figures_and_tables(tmp_path):
+    import report
+
+    synthetic_table(tmp_path / "shapes.csv")
+    png = tmp_path / "fig04.png"
+    Image.new("RGB", (20, 10), "white").save(png)
+    output = tmp_path / "report.html"
+    report.main(["--study", "t", "--figure", str(png), "--table", "Shapes", str(tmp_path / "shapes.csv"),
+                 "--output", str(output)])
+    page = output.read_text()
+    assert "data:image/png;base64," in page and "q/p against the shear strain" in page
+    assert "<h2>Shapes</h2>" in page and "sphericity" in page
+    with pytest.raises(SystemExit, match="absent.png"):
+        report.main(["--study", "t", "--figure", str(tmp_path / "absent.png"), "--output", str(output)])

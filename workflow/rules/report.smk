@@ -1,0 +1,26 @@
+# The study's report: every figure and the main tables on one HTML page.
+
+REPORT_FIGURES = ["fig02", "shape_library", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig11",
+                  "fig12", "fig13", "fig14", "fig15"]
+
+
+rule report:
+    input:
+        figures=expand(f"{RESULTS}/figures/{{figure}}.png", figure=REPORT_FIGURES),
+        tables=[f"{RESULTS}/tables/reproduction.csv", f"{RESULTS}/tables/shape_statistics.csv"]
+        + expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+    output:
+        f"{RESULTS}/report.html",
+    params:
+        study=STUDY,
+        table_titles=["Reproduction of the paper's numbers", "Shape library statistics"]
+        + [f"{sample}: analysis of each snapshot" for sample in SAMPLES],
+    log:
+        f"{LOGS}/report.log",
+    benchmark:
+        f"{BENCHMARKS}/report.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/report.py"
