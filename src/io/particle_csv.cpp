@@ -355,20 +355,16 @@ Packing packing_from_spheres(const std::vector<SphereRow>& rows, const SphereImp
   Scene& scene = packing.scene;
   const int particle_material = add_material(scene);
   const int wall_material = add_material(scene);
-  double total_mass = 0;
   for (const auto& sphere : rows) {
     const auto body =
         std::size_t(add_sphere(scene, sphere.centre, sphere.diameter / 2, import.density, particle_material));
     scene.state.orientation[body] = sphere.orientation;
     scene.state.velocity[body] = sphere.velocity;
     scene.state.angular_velocity[body] = sphere.angular_velocity;
-    total_mass += scene.model.mass[body];
   }
-  const double count = static_cast<double>(rows.size());
-  const double wall_mass = import.wall_mass_factor * total_mass / count * std::pow(count, 2.0 / 3.0);
-  packing.walls = add_box_walls(scene, import.box.lo, import.box.hi, wall_mass, wall_material);
   packing.particles = static_cast<int>(rows.size());
   packing.density = import.density;
+  add_weighted_box_walls(packing, import.box.lo, import.box.hi, import.wall_mass_factor, wall_material);
   return packing;
 }
 

@@ -32,7 +32,7 @@ struct SphereImport {
   Box box;                         // the six wall planes; lo < hi on every axis
   double density = 2700;           // kg/m^3
   double overlap_tolerance = 1e-9; // m, for particle-particle and particle-wall overlaps
-  double wall_mass_factor = 1;     // as in deposit: factor x mean particle mass x N^(2/3)
+  double wall_mass_factor = 1;     // as in deposit: layers of particles over each wall's face
 };
 
 // The packing of the rows in the box, laid out as deposit lays out its own:

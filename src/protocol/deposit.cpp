@@ -85,6 +85,20 @@ constexpr int attempts_per_particle = 20000;
 
 }  // namespace
 
+void add_weighted_box_walls(Packing& packing, const Vec3& lo, const Vec3& hi, double factor, int material) {
+  Scene& scene = packing.scene;
+  double mass = 0, diameter = 0;
+  for (int body = 0; body < packing.particles; ++body) {
+    mass += scene.model.mass[std::size_t(body)];
+    diameter += 2 * scene.model.bounding_radius[std::size_t(body)];
+  }
+  mass /= packing.particles;
+  diameter /= packing.particles;
+  packing.walls = add_box_walls(scene, lo, hi, 1.0, material);
+  for (int wall : packing.walls)
+    scene.model.mass[std::size_t(wall)] = factor * mass * wall_area(scene, scene.state.position, wall) / (diameter * diameter);
+}
+
 std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes) {
   std::vector<int> counts(sizes.size());
   std::vector<std::pair<double, std::size_t>> remainders;
@@ -144,17 +158,9 @@ Packing deposit_spheres(const DepositParams& params) {
   const int wall_material = add_material(scene);
   for (std::size_t n = 0; n < diameters.size(); ++n)
     add_sphere(scene, placement.centres()[n], diameters[n] / 2, params.density, particle_material);
-  // a wall weighs a layer of particles over its face, so that under one stress every
-  // wall accelerates alike and the compression keeps the box's aspect ratio
-  const double mean_mass = params.density * solid_volume / static_cast<double>(diameters.size());
-  const double mean_diameter = std::accumulate(diameters.begin(), diameters.end(), 0.0) / double(diameters.size());
-  packing.walls = add_box_walls(scene, Vec3::Zero(), extent, 1.0, wall_material);
-  for (int wall : packing.walls) {
-    const double area = wall_area(scene, scene.state.position, wall);
-    scene.model.mass[std::size_t(wall)] = params.wall_mass_factor * mean_mass * area / (mean_diameter * mean_diameter);
-  }
   packing.particles = static_cast<int>(diameters.size());
   packing.density = params.density;
+  add_weighted_box_walls(packing, Vec3::Zero(), extent, params.wall_mass_factor, wall_material);
   return packing;
 }
 

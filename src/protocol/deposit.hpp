@@ -36,6 +36,12 @@ struct Packing {
   double density = 0;  // of every particle, kg/m^3
 };
 
+// Adds the six box walls of [lo, hi] to a packing whose particles are in place, each
+// weighing `factor` layers of particles over its face (factor x mean particle mass x
+// area / mean d^2), so that under one stress every wall accelerates alike and a
+// compression keeps the box's aspect ratio.
+void add_weighted_box_walls(Packing& packing, const Vec3& lo, const Vec3& hi, double factor, int material);
+
 // Numbers of particles of each class: largest-remainder rounding of N x fraction.
 std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes);
 

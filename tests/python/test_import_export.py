@@ -102,7 +102,10 @@ def test_import_builds_a_packing_like_deposit(polyshear, tmp_path):
         walls = f["walls/position"][:]
         assert walls[0, 0] == -1 and walls[1, 0] == 1 and walls[5, 2] == 1
         mass = f["particles/mass"][:]
-        assert f["walls/mass"][:] == pytest.approx(np.full(6, mass.mean() * 2 ** (2 / 3)), rel=1e-12)
+        # a wall weighs a layer of particles over its face: mean mass x area / mean d^2
+        areas = np.array([1, 1, 2, 2, 2, 2])  # box 2 x 1 x 1: x walls 1 x 1, the others 2 x 1
+        expected = mass.mean() * areas / f["particles/diameter"][:].mean() ** 2
+        assert f["walls/mass"][:] == pytest.approx(expected, rel=1e-12)
         assert not f["materials/friction"][:].any()
     assert "import" in provenance_of_h5(tmp_path / "p.h5")["command"]
 
