@@ -67,7 +67,7 @@ StepReport MoreauJean::step() {
   const Clock::time_point start = Clock::now();
   start_velocity_ = scene_.state.velocity;
   start_angular_velocity_ = scene_.state.angular_velocity;
-  predict_configuration();
+  advance_configuration(1 - options_.theta);
   prepare_bodies();
   const double alert_distance = step_alert_distance();
   const double prepare_seconds = seconds_since(start);
@@ -90,8 +90,10 @@ StepReport MoreauJean::step() {
   return report;
 }
 
-void MoreauJean::predict_configuration() {
-  const double lead = (1 - options_.theta) * options_.time_step;
+// q += fraction h v for every moving body, rotations by the exponential map: the
+// (1 - theta) h lead of the predicted configuration and the theta h trail of the end.
+void MoreauJean::advance_configuration(double fraction) {
+  const double length = fraction * options_.time_step;
   BodyState& state = scene_.state;
   const int bodies = scene_.body_count();
 #pragma omp parallel for schedule(static) if (bodies >= parallel_threshold)
@@ -99,8 +101,8 @@ void MoreauJean::predict_configuration() {
     const auto b = static_cast<std::size_t>(body);
     const Drive drive = scene_.loading.drive[b];
     if (drive == Drive::fixed) continue;
-    state.position[b] += lead * state.velocity[b];
-    if (drive == Drive::free) state.orientation[b] = rotated(state.orientation[b], lead * state.angular_velocity[b]);
+    state.position[b] += length * state.velocity[b];
+    if (drive == Drive::free) state.orientation[b] = rotated(state.orientation[b], length * state.angular_velocity[b]);
   }
 }
 
@@ -307,17 +309,7 @@ void MoreauJean::finish_step() {
   previous_impulses_.resize(rows_.size());
   for (std::size_t k = 0; k < rows_.size(); ++k) previous_impulses_[k] = rows_[k].frame * rows_[k].impulse;
 
-  const double trail = options_.theta * options_.time_step;
-  BodyState& state = scene_.state;
-  const int bodies = scene_.body_count();
-#pragma omp parallel for schedule(static) if (bodies >= parallel_threshold)
-  for (int body = 0; body < bodies; ++body) {
-    const auto b = static_cast<std::size_t>(body);
-    const Drive drive = scene_.loading.drive[b];
-    if (drive == Drive::fixed) continue;
-    state.position[b] += trail * state.velocity[b];
-    if (drive == Drive::free) state.orientation[b] = rotated(state.orientation[b], trail * state.angular_velocity[b]);
-  }
+  advance_configuration(options_.theta);
   time_ += options_.time_step;
   ++steps_;
 }

@@ -126,7 +126,7 @@ class MoreauJean {
   FrictionContactProblem contact_problem() const;
 
  private:
-  void predict_configuration();
+  void advance_configuration(double fraction);
   double step_alert_distance() const;
   void detect(double alert_distance);
   void prepare_bodies();
