@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 COLUMNS = ["epsq", "q_over_p", "a", "a_l", "a_n", "a_t", "prediction"]
 MARKERS = {"S1": "o", "S2": "s"}
@@ -63,11 +63,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, path in zip(rule.params.samples, rule.input):
-        pairs += ["--sample", name, path]
-    return pairs + ["--figure", rule.params.figure, "--dpi", rule.params.dpi,
-                    "--output", rule.output.png, "--output", rule.output.pdf]
+    return sample_arguments(rule) + ["--figure", rule.params.figure] + figure_arguments(rule)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 COLUMNS = ["epsq", "epsp", "p", "q"]
 STYLE = {"S1": dict(color="C3", marker="o", label="S1 (polyhedra)"),
@@ -114,11 +114,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, path in zip(rule.params.samples, rule.input):
-        pairs += ["--sample", name, path]
-    return pairs + ["--window", rule.params.window, "--dpi", rule.params.dpi,
-                    "--output", rule.output.png, "--output", rule.output.pdf]
+    return sample_arguments(rule) + ["--window", rule.params.window] + figure_arguments(rule)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 COLUMNS = ["snapshot", "epsq", "c", "P"]
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
@@ -61,10 +61,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, path in zip(rule.params.samples, rule.input):
-        pairs += ["--sample", name, path]
-    return pairs + ["--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+    return sample_arguments(rule) + figure_arguments(rule)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E4
 from matplotlib.lines import Line2D  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import open_polyshear_h5, provenance_of_h5, run, save_figure  # noqa: E402
+from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 LABEL = {"S1": "S1 (polyhedra)", "S2": "S2 (spheres)"}
 STRONG, WEAK = "0.05", "0.68"
@@ -161,10 +161,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, path in zip(rule.params.samples, rule.input):
-        pairs += ["--sample", name, path]
-    return pairs + ["--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+    return sample_arguments(rule) + figure_arguments(rule)
 
 
 if __name__ == "__main__":

@@ -114,6 +114,19 @@ def save_figure(figure, paths, provenance, dpi):
         os.replace(temporary, path)
 
 
+def sample_arguments(rule):
+    """`--sample NAME FILE` for each of a rule's samples (params.samples) and inputs."""
+    arguments = []
+    for name, path in zip(rule.params.samples, rule.input):
+        arguments += ["--sample", name, path]
+    return arguments
+
+
+def figure_arguments(rule):
+    """The resolution and the PNG + PDF outputs of a figure rule."""
+    return ["--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+
+
 def run(main, arguments_from_snakemake, namespace):
     """Runs a script's main() from the command line, or from Snakemake's `script:`
     directive (argv built from the rule, output logged to the rule's log)."""

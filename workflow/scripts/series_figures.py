@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import open_polyshear_h5, provenance_of_h5, run, save_figure  # noqa: E402
+from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
 FIGURES = {
@@ -58,11 +58,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, path in zip(rule.params.samples, rule.input):
-        pairs += ["--sample", name, path]
-    return pairs + ["--figure", rule.params.figure, "--dpi", rule.params.dpi,
-                    "--output", rule.output.png, "--output", rule.output.pdf]
+    return sample_arguments(rule) + ["--figure", rule.params.figure] + figure_arguments(rule)
 
 
 if __name__ == "__main__":
