@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import figure_arguments, provenance_of_csv, read_table, run, save_figure  # noqa: E402
 
 ANGULAR = ["snapshot", "epsq", "theta", "P", "mean_length", "mean_fn", "mean_ft"]
 SNAPSHOT = ["snapshot", "epsq", "a_fit", "a_n_fit", "a_t_fit", "a_l_fit"]
@@ -140,7 +140,7 @@ def from_snakemake(rule):
     triples = []
     for name, angular, snapshots in zip(rule.params.samples, rule.input.angular, rule.input.snapshots):
         triples += ["--sample", name, angular, snapshots]
-    return triples + ["--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+    return triples + figure_arguments(rule)
 
 
 if __name__ == "__main__":
