@@ -102,3 +102,8 @@ foreach(room ${POLYSHEAR_ROOMS})
     gtest_discover_tests(test_${room} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+# The polyhedron narrow phase is tested against CGAL on library shapes; the engine
+# itself never links CGAL.
+if(TARGET test_engine)
+  target_link_libraries(test_engine PRIVATE polyshear_shape)
+endif()

@@ -33,6 +33,7 @@ void BroadPhase::rebuild(const std::vector<Vec3>& positions) {
   reference_positions_ = positions;
   built_ = true;
   ++rebuilds_;
+  previous_pairs_.swap(pairs_);
   pairs_.clear();
 
   if (!particles_.empty()) {

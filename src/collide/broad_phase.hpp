@@ -29,6 +29,8 @@ class BroadPhase {
   // Candidate pairs, sorted by (low, high); planes are paired with every body
   // within the reach of them, never with each other.
   const std::vector<BodyPair>& pairs() const { return pairs_; }
+  // The pairs before the last rebuild, same order: to carry per-pair memory over.
+  const std::vector<BodyPair>& previous_pairs() const { return previous_pairs_; }
   long rebuild_count() const { return rebuilds_; }
 
  private:
@@ -45,6 +47,7 @@ class BroadPhase {
   std::vector<int> cell_bodies_;           // [particles] particle ids grouped by cell
   std::vector<int> cell_cursor_;           // [cells] next free slot of each cell while sorting
   std::vector<BodyPair> pairs_;
+  std::vector<BodyPair> previous_pairs_;
   long rebuilds_ = 0;
   bool built_ = false;
 };

@@ -3,6 +3,7 @@
 // gives one point, a polyhedron pair 1-3 points told apart by `feature`.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "math/types.hpp"
 
@@ -15,6 +16,8 @@ struct ContactPoint {
   Vec3 point = Vec3::Zero();   // world, midway between the two surfaces
   Mat3 frame = Mat3::Identity();  // columns n, t1, t2: right-handed, orthonormal
   double gap = 0;              // signed distance along n, negative when overlapping
+  std::uint8_t type = 1;       // the pair's contact class: 1 simple, 2 double (line), 3 triple (face); spheres 1
+  std::uint8_t pair_points = 1;  // how many points the pair gave
 };
 
 // Orders contact points by identity (lower body id, higher body id, feature): the

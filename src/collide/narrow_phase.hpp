@@ -1,32 +1,46 @@
 #pragma once
 // Narrow phase: one routine per pair of shape kinds, registered only for the
 // kinds a scene holds, each writing contact points whose gap is within the alert
-// distance. A new kind (convex polyhedra) adds its ShapeKind, its shape data in
-// BodyModel and its routines here (polyhedron-polyhedron, polyhedron-plane, 1 to 3
-// points told apart by ContactPoint::feature); the solver only sees the points.
+// distance. Spheres give one point per pair; polyhedra 1, 2 or more (the face
+// contact's polygon reduced to PolyhedronContactOptions::face_points), told apart
+// by ContactPoint::feature. The solver only sees the points. Spheres and polyhedra
+// are never mixed in one scene, so that pair kind has no routine.
 #include <array>
 #include <vector>
 
 #include "collide/contact_point.hpp"
+#include "collide/polyhedron_contact.hpp"
 #include "scene/scene.hpp"
 
 namespace polyshear {
 
-// The most points one pair may give (a polyhedron face-face contact: 3).
-inline constexpr int max_points_per_pair = 3;
+// The most points one pair may give (a face-face contact kept as its whole polygon).
+inline constexpr int max_points_per_pair = max_hull_points;
+
+// What every narrow phase reads: the bodies at the detection configuration.
+struct NarrowPhaseInput {
+  const BodyModel& model;
+  const std::vector<Vec3>& positions;
+  const std::vector<Quat>& orientations;
+  double alert_distance;
+  const PolyhedronContactOptions& polyhedra;
+};
+
+// What a pair keeps from one detection to the next (temporal coherence).
+struct PairMemory {
+  SeparatingAxisCache axis;
+};
 
 // Writes the contact points of bodies `first` and `second` (either order) with
-// gap <= alert_distance into `out`; returns how many.
-using NarrowPhase = int (*)(const BodyModel& model, const std::vector<Vec3>& positions,
-                            const std::vector<Quat>& orientations, int first, int second,
-                            double alert_distance, ContactPoint* out);
+// gap <= alert distance into `out`, sorted by feature; returns how many.
+using NarrowPhase = int (*)(const NarrowPhaseInput& input, int first, int second, PairMemory& memory,
+                            ContactPoint* out);
 
-int sphere_sphere(const BodyModel& model, const std::vector<Vec3>& positions,
-                  const std::vector<Quat>& orientations, int first, int second, double alert_distance,
-                  ContactPoint* out);
-int sphere_plane(const BodyModel& model, const std::vector<Vec3>& positions,
-                 const std::vector<Quat>& orientations, int first, int second, double alert_distance,
-                 ContactPoint* out);
+int sphere_sphere(const NarrowPhaseInput& input, int first, int second, PairMemory& memory, ContactPoint* out);
+int sphere_plane(const NarrowPhaseInput& input, int first, int second, PairMemory& memory, ContactPoint* out);
+int polyhedron_polyhedron(const NarrowPhaseInput& input, int first, int second, PairMemory& memory,
+                          ContactPoint* out);
+int polyhedron_plane(const NarrowPhaseInput& input, int first, int second, PairMemory& memory, ContactPoint* out);
 
 class NarrowPhaseTable {
  public:

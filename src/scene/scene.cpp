@@ -15,6 +15,7 @@ int append_body(Scene& scene, ShapeKind shape, const Vec3& position, double mass
   BodyModel& model = scene.model;
   model.shape.push_back(shape);
   model.radius.push_back(0);
+  model.hull.push_back(-1);
   model.normal.push_back(Vec3::Zero());
   model.bounding_radius.push_back(0);
   model.mass.push_back(mass);
@@ -67,6 +68,27 @@ int add_sphere(Scene& scene, const Vec3& centre, double radius, double density, 
   const int body = append_body(scene, ShapeKind::sphere, centre, mass, Vec3::Constant(moment), material);
   scene.model.radius.back() = radius;
   scene.model.bounding_radius.back() = radius;
+  return body;
+}
+
+int add_hull(Scene& scene, ContactHull hull) {
+  if (hull.vertices.size() < 4 || hull.faces.size() < 4 || !(hull.bounding_radius > 0))
+    throw std::invalid_argument("a polyhedron needs at least 4 vertices, 4 faces and a positive size");
+  scene.model.hulls.push_back(std::move(hull));
+  return static_cast<int>(scene.model.hulls.size()) - 1;
+}
+
+int add_polyhedron(Scene& scene, int hull, const Vec3& centre, const Quat& orientation, double mass,
+                   const Vec3& principal_inertia, int material) {
+  if (hull < 0 || hull >= static_cast<int>(scene.model.hulls.size())) throw std::invalid_argument("unknown hull");
+  if (!(mass > 0) || !(principal_inertia.minCoeff() > 0))
+    throw std::invalid_argument("a polyhedron needs a positive mass and positive principal moments");
+  const int body = append_body(scene, ShapeKind::polyhedron, centre, mass, principal_inertia, material);
+  const double bounding_radius = scene.model.hulls[static_cast<std::size_t>(hull)].bounding_radius;
+  scene.model.hull.back() = hull;
+  scene.model.radius.back() = bounding_radius;
+  scene.model.bounding_radius.back() = bounding_radius;
+  scene.state.orientation.back() = orientation.normalized();
   return body;
 }
 

@@ -7,13 +7,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "collide/contact_hull.hpp"
 #include "math/types.hpp"
 
 namespace polyshear {
 
 // Shape kinds a scene can hold; the narrow phase has one routine per pair of kinds.
-enum class ShapeKind : std::uint8_t { sphere, plane };
-inline constexpr int shape_kind_count = 2;
+enum class ShapeKind : std::uint8_t { sphere, plane, polyhedron };
+inline constexpr int shape_kind_count = 3;
 
 // How a body moves. Walls are planes that only ever translate along their normal.
 enum class Drive : std::uint8_t {
@@ -26,7 +27,9 @@ enum class Drive : std::uint8_t {
 // Constant description of the bodies, one entry per body in every array.
 struct BodyModel {
   std::vector<ShapeKind> shape;                   // [bodies]
-  std::vector<double> radius;                     // [bodies] sphere radius, 0 for planes
+  std::vector<double> radius;                     // [bodies] sphere radius; half the size d = 2 max|vertex| of a polyhedron; 0 for planes
+  std::vector<int> hull;                          // [bodies] polyhedra: index into hulls, else -1
+  std::vector<ContactHull> hulls;                 // [hulls] body-frame geometry, shared by the polyhedra of one shape and size
   std::vector<Vec3> normal;                       // [bodies] plane normal towards the particles (world), 0 for spheres
   std::vector<double> bounding_radius;            // [bodies] sphere about the centre holding the body, 0 for planes
   std::vector<double> mass;                       // [bodies] kg
@@ -74,6 +77,15 @@ void set_contact_law(Scene& scene, int material_a, int material_b, double fricti
 
 // Adds a uniform solid sphere at rest; returns its body id.
 int add_sphere(Scene& scene, const Vec3& centre, double radius, double density, int material);
+
+// Adds a convex polyhedron's geometry (body frame: principal axes, centroid at the
+// origin, metres); returns its hull id for add_polyhedron.
+int add_hull(Scene& scene, ContactHull hull);
+
+// Adds a polyhedron of hull `hull` at rest, its body frame turned by `orientation`;
+// `principal_inertia` about the hull's axes, kg m^2.
+int add_polyhedron(Scene& scene, int hull, const Vec3& centre, const Quat& orientation, double mass,
+                   const Vec3& principal_inertia, int material);
 
 // Adds a fixed plane through `point` whose particles lie on the side of `normal`.
 // `mass` only matters once the wall is stress-driven.

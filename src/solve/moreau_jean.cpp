@@ -120,16 +120,38 @@ double MoreauJean::step_alert_distance() const {
 
 void MoreauJean::detect(double alert_distance) {
   const BodyState& state = scene_.state;
-  broad_phase_.update(state.position, alert_distance);
+  if (broad_phase_.update(state.position, alert_distance)) carry_pair_memory();
   contacts_.clear();
+  const NarrowPhaseInput input{scene_.model, state.position, state.orientation, alert_distance, options_.polyhedra};
   ContactPoint found[max_points_per_pair];
-  for (const BodyPair& pair : broad_phase_.pairs()) {
+  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const BodyPair& pair = pairs[k];
     const NarrowPhase routine = narrow_phases_.routine(scene_.model.shape[static_cast<std::size_t>(pair.low)],
                                                        scene_.model.shape[static_cast<std::size_t>(pair.high)]);
     if (routine == nullptr) continue;
-    const int count = routine(scene_.model, state.position, state.orientation, pair.low, pair.high,
-                              alert_distance, found);
+    const int count = routine(input, pair.low, pair.high, pair_memory_[k], found);
     contacts_.insert(contacts_.end(), found, found + count);
+  }
+}
+
+// After a broad-phase rebuild, each pair kept takes its memory along; both lists
+// are sorted by (low, high), so one merge pass does it. The memory only speeds
+// detection up (a cached separating axis), never changes its answer, so a resumed
+// run that starts with none stays bit-identical.
+void MoreauJean::carry_pair_memory() {
+  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
+  const std::vector<BodyPair>& previous = broad_phase_.previous_pairs();
+  auto before = [](const BodyPair& left, const BodyPair& right) {
+    return left.low != right.low ? left.low < right.low : left.high < right.high;
+  };
+  previous_pair_memory_.swap(pair_memory_);
+  pair_memory_.assign(pairs.size(), PairMemory{});
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    while (old < previous.size() && before(previous[old], pairs[k])) ++old;
+    if (old < previous.size() && !before(pairs[k], previous[old]) && old < previous_pair_memory_.size())
+      pair_memory_[k] = previous_pair_memory_[old];
   }
 }
 

@@ -55,6 +55,7 @@ struct StepOptions {
   // margin (its Verlet skin). Negative: 0.1 and 0.3 times the smallest particle radius.
   double alert_distance = -1;
   double margin = -1;
+  PolyhedronContactOptions polyhedra;  // points per face contact, feature tolerance
   NlgsOptions nlgs;
 };
 
@@ -109,6 +110,7 @@ class MoreauJean {
   const std::vector<ContactRow>& contact_rows() const { return rows_; }
   const NarrowPhaseTable& narrow_phases() const { return narrow_phases_; }
   long broad_phase_rebuilds() const { return broad_phase_.rebuild_count(); }
+  long broad_phase_pair_count() const { return static_cast<long>(broad_phase_.pairs().size()); }
   StepperMemory memory() const { return {time_, steps_, previous_contacts_, previous_impulses_}; }
   void restore(const StepperMemory& memory);
 
@@ -129,6 +131,7 @@ class MoreauJean {
   void advance_configuration(double fraction);
   double step_alert_distance() const;
   void detect(double alert_distance);
+  void carry_pair_memory();
   void prepare_bodies();
   void prepare_rows();
   void warm_start();
@@ -153,6 +156,10 @@ class MoreauJean {
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
   std::vector<Vec3> start_velocity_;
   std::vector<Vec3> start_angular_velocity_;
+
+  // per broad-phase pair [pairs]
+  std::vector<PairMemory> pair_memory_;
+  std::vector<PairMemory> previous_pair_memory_;
 
   // per contact point [points]
   std::vector<ContactPoint> contacts_;

@@ -20,13 +20,19 @@ TEST(NarrowPhase, SphereSphereGapNormalPoint) {
   add_sphere(scene, Vec3(0, 0, 0), 1.0, 1, material);
   add_sphere(scene, Vec3(3, 4, 0), 2.0, 1, material);
   ContactPoint contact;
-  ASSERT_EQ(sphere_sphere(scene.model, scene.state.position, scene.state.orientation, 0, 1, 2.5, &contact), 1);
+  PairMemory memory;
+  const PolyhedronContactOptions polyhedra;
+  ASSERT_EQ(sphere_sphere({scene.model, scene.state.position, scene.state.orientation, 2.5, polyhedra}, 0, 1, memory,
+                          &contact),
+            1);
   EXPECT_DOUBLE_EQ(contact.gap, 2.0);  // |(3,4,0)| - 1 - 2
   EXPECT_LT((contact.frame.col(0) - Vec3(0.6, 0.8, 0)).norm(), 1e-15);
   EXPECT_LT((contact.point - Vec3(0.6, 0.8, 0) * 2.0).norm(), 1e-15);  // halfway across the gap
   EXPECT_EQ(contact.body_a, 0);
   EXPECT_EQ(contact.body_b, 1);
-  EXPECT_EQ(sphere_sphere(scene.model, scene.state.position, scene.state.orientation, 0, 1, 1.9, &contact), 0);
+  EXPECT_EQ(sphere_sphere({scene.model, scene.state.position, scene.state.orientation, 1.9, polyhedra}, 0, 1, memory,
+                          &contact),
+            0);
 }
 
 TEST(NarrowPhase, SpherePlaneTakesThePlaneAsBodyA) {
@@ -35,7 +41,11 @@ TEST(NarrowPhase, SpherePlaneTakesThePlaneAsBodyA) {
   const int sphere = add_sphere(scene, Vec3(1, 2, 0.4), 0.5, 1, material);
   const int plane = add_wall(scene, Vec3(0, 0, 0), Vec3(0, 0, 2), 1, material);
   ContactPoint contact;
-  ASSERT_EQ(sphere_plane(scene.model, scene.state.position, scene.state.orientation, sphere, plane, 0, &contact), 1);
+  PairMemory memory;
+  const PolyhedronContactOptions polyhedra;
+  ASSERT_EQ(sphere_plane({scene.model, scene.state.position, scene.state.orientation, 0, polyhedra}, sphere, plane,
+                         memory, &contact),
+            1);
   EXPECT_EQ(contact.body_a, plane);
   EXPECT_EQ(contact.body_b, sphere);
   EXPECT_NEAR(contact.gap, -0.1, 1e-15);
