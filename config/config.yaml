@@ -5,6 +5,8 @@ threads: 2
 shapes:
   count: 1000
 samples:
+  S1:
+    particles: 2000
   S2:
     particles: 2000
 shear:

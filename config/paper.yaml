@@ -1,5 +1,5 @@
 # Paper scale (Azema, Radjai & Saussine 2009): a 1000-grain library and
-# 19 998 spheres (S2); S1 (36 933 polyhedra) arrives with the polyhedra engine.
+# 36 933 polyhedra (S1) and 19 998 spheres (S2).
 study: paper
 seed: 1
 threads: 2
@@ -9,6 +9,8 @@ shapes:
   max_vertices: 37
   mean_vertices: 19.5
 samples:
+  S1:
+    particles: 36933
   S2:
     particles: 19998
 deposit:

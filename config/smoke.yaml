@@ -5,6 +5,8 @@ threads: 2
 shapes:
   count: 40
 samples:
+  S1:
+    particles: 80
   S2:
     particles: 200
 shear:

@@ -72,7 +72,10 @@ ClassStatistics class_statistics(const ContactSet& set) {
     if (counts.contacts[k] == 0) continue;
     const Mat3 partial = partial_fabric_tensor(set, i + 1);
     const double cos_phase = total_major.dot(major_direction(partial));
-    stats.fabric_anisotropy[k] = principal_anisotropy(partial);
+    // the paper splits F = F_s + F_d + F_t: each class's anisotropy is read against
+    // tr F = 1, not its own trace, so that a class of few contacts weighs little
+    const Eigen::SelfAdjointEigenSolver<Mat3> solver(partial);
+    stats.fabric_anisotropy[k] = 2.5 * (solver.eigenvalues()[2] - solver.eigenvalues()[0]);
     stats.signed_fabric_anisotropy[k] = stats.fabric_anisotropy[k] * (2 * cos_phase * cos_phase - 1);
   }
   return stats;

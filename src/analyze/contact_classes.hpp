@@ -6,7 +6,7 @@
 //   k_i   = N_i / N_c
 //   f_i   = k_i ⟨f_n⟩_i / ⟨f_n⟩                 (Σ_i f_i = 1)
 //   F_i   = (1/N_c) Σ_{c ∈ i} n ⊗ n             (Σ_i F_i = F = ⟨n ⊗ n⟩)
-//   a_i   = (5/2)(λ_max − λ_min)/tr F_i          (principal values of F_i)
+//   a_i   = (5/2)(λ_max − λ_min)/tr F             (principal values of F_i; tr F = 1, so a class weighs by its share)
 //   a'_i  = a_i cos 2(θ_F − θ_Fi) = a_i (2 (u·u_i)² − 1)
 //           with u, u_i the major principal directions of F and F_i: in 3-D the
 //           phase is the angle between the two directions. A class whose fabric

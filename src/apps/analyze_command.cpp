@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -30,7 +31,9 @@ struct AnalyzeOptions {
 };
 
 // Contact points of one pair are adjacent in a snapshot (the engine emits them by
-// identity); their forces are summed into one contact on the pair's branch vector.
+// identity); their forces are summed into one contact on the pair's branch vector,
+// of the pair's class (simple, double, triple: its features, not its point count,
+// which face_points may set to 1 or 4).
 // A wall contact becomes (particle, wall id N + k) with the branch from the
 // particle's centre to the mean contact point and the force on the wall.
 // Pairs the detection kept within the alert distance but that carry no normal
@@ -62,7 +65,7 @@ analyze::ContactSet contact_set(const Snapshot& snapshot) {
     }
     point /= double(end - first);
     const int a = contacts.body_a[first], b = contacts.body_b[first];
-    const int points = static_cast<int>(std::min<std::size_t>(end - first, 3));
+    const int points = contacts.type[first];
     if (a >= 0 && b >= 0) {
       set.add(a, b, position[std::size_t(b)] - position[std::size_t(a)], force_on_b, points);
     } else if (a >= 0) {
@@ -119,6 +122,23 @@ SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, c
   const double beta = fit_or_nan([&] { return analyze::fit_exponential_tail(pdf).beta; });
   const double alpha = fit_or_nan([&] { return analyze::fit_power_law(log_pdf, 1e-2).alpha; });
   const auto classes = analyze::class_statistics(set);
+  const auto partial_q = analyze::partial_shear_ratios(set);
+  // σ_s + σ_d + σ_t − σ, relative to |σ|: 0 up to rounding (a contact of another class would show here)
+  const Mat3 sigma = analyze::stress_tensor(set);
+  Mat3 partial_sum = Mat3::Zero();
+  for (int points = analyze::kSimple; points <= analyze::kTriple; ++points)
+    partial_sum += analyze::partial_stress_tensor(set, points);
+  const double partial_residual = sigma.norm() > 0 ? (partial_sum - sigma).norm() / sigma.norm() : 0.0;
+  // per-class tail fits on the same linear bins as the total (global <f_n>)
+  std::array<double, analyze::kClassCount> class_beta{};
+  std::array<analyze::Histogram, analyze::kClassCount> class_pdf, class_log_pdf;
+  for (int points = analyze::kSimple; points <= analyze::kTriple; ++points) {
+    const auto k = std::size_t(points - 1);
+    const auto values = analyze::normalized_normal_forces(set, points);
+    class_pdf[k] = analyze::histogram(values, analyze::linear_bins(0, 6, pdf_bins));
+    class_log_pdf[k] = analyze::histogram(values, analyze::log_bins(1e-3, 10, pdf_bins));
+    class_beta[k] = values.empty() ? NAN : fit_or_nan([&] { return analyze::fit_exponential_tail(class_pdf[k]).beta; });
+  }
 
   SnapshotAnalysis out;
   std::ostringstream row;
@@ -128,8 +148,20 @@ SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, c
       << network.rattler_fraction << ',' << tensors.a << ',' << tensors.a_l << ',' << tensors.a_n << ',' << tensors.a_t
       << ',' << fits.a << ',' << fits.a_l << ',' << fits.a_n << ',' << fits.a_t << ','
       << analyze::stress_force_fabric_prediction(tensors) << ',' << analyze::weak_fraction(forces) << ',' << beta
-      << ',' << alpha << ',' << classes.proportion[0] << ',' << classes.proportion[1] << ',' << classes.proportion[2]
-      << '\n';
+      << ',' << alpha;
+  const auto each = [&row](const auto& values) {
+    for (int k = 0; k < analyze::kClassCount; ++k) row << ',' << values[std::size_t(k)];
+  };
+  each(classes.proportion);
+  each(classes.relative_mean_force);
+  each(partial_q);
+  row << ',' << partial_q[0] + partial_q[1] + partial_q[2] << ',' << partial_residual;
+  each(classes.fabric_anisotropy);
+  each(classes.signed_fabric_anisotropy);
+  each(classes.strong_proportion);
+  each(classes.weak_proportion);
+  each(class_beta);
+  row << '\n';
   out.row = row.str();
   std::ostringstream angular_rows;
   angular_rows.precision(10);
@@ -140,10 +172,20 @@ SnapshotAnalysis analyze_snapshot(std::size_t index, const Snapshot& snapshot, c
   out.angular = angular_rows.str();
   std::ostringstream pdf_rows;
   pdf_rows.precision(10);
-  for (std::size_t k = 0; k < pdf.counts.size(); ++k)
-    pdf_rows << index << ',' << series.epsq << ",linear," << pdf.bins.centers[k] << ',' << pdf.density[k] << '\n';
-  for (std::size_t k = 0; k < log_pdf.counts.size(); ++k)
-    pdf_rows << index << ',' << series.epsq << ",log," << log_pdf.bins.centers[k] << ',' << log_pdf.density[k] << '\n';
+  const auto write_pdf = [&](const char* name, const analyze::Histogram& linear, const analyze::Histogram& log) {
+    for (std::size_t k = 0; k < linear.counts.size(); ++k)
+      pdf_rows << index << ',' << series.epsq << ',' << name << ",linear," << linear.bins.centers[k] << ','
+               << linear.density[k] << ',' << linear.counts[k] << '\n';
+    for (std::size_t k = 0; k < log.counts.size(); ++k)
+      pdf_rows << index << ',' << series.epsq << ',' << name << ",log," << log.bins.centers[k] << ','
+               << log.density[k] << ',' << log.counts[k] << '\n';
+  };
+  write_pdf("all", pdf, log_pdf);
+  // per class: the class's own values over the same bins, normalised by the class's count
+  // (histogram density = N_k / (N_class Δf)), each a pdf of its own
+  static const char* const class_names[] = {"s", "d", "t"};
+  for (std::size_t k = 0; k < std::size_t(analyze::kClassCount); ++k)
+    write_pdf(class_names[k], class_pdf[k], class_log_pdf[k]);
   out.pdf = pdf_rows.str();
   std::ostringstream connectivity_rows;
   connectivity_rows.precision(10);
@@ -160,9 +202,12 @@ void run_analyze(const AnalyzeOptions& options, const Invocation& invocation) {
   const std::string header = provenance_comment({invocation.command_line, options.config, 0});
   std::string rows = header +
                      "snapshot,vertical_strain,epsq,epsp,p,q,q_over_p,wall_p,wall_q_over_p,z,rattler_fraction,a,a_l,"
-                     "a_n,a_t,a_fit,a_l_fit,a_n_fit,a_t_fit,prediction,weak_fraction,beta,alpha,k_s,k_d,k_t\n";
+                     "a_n,a_t,a_fit,a_l_fit,a_n_fit,a_t_fit,prediction,weak_fraction,beta,alpha,k_s,k_d,k_t,f_s,f_d,f_t,"
+                     "q_s_over_p,q_d_over_p,q_t_over_p,q_sdt_over_p,partial_stress_residual,a_class_s,a_class_d,"
+                     "a_class_t,a_prime_s,a_prime_d,a_prime_t,k_s_strong,k_d_strong,k_t_strong,k_s_weak,k_d_weak,"
+                     "k_t_weak,beta_s,beta_d,beta_t\n";
   std::string angular = header + "snapshot,epsq,theta,P,mean_length,mean_fn,mean_ft\n";
-  std::string pdf = header + "snapshot,epsq,bins,f,density\n";
+  std::string pdf = header + "snapshot,epsq,class,bins,f,density,count\n";
   std::string connectivity = header + "snapshot,epsq,c,P\n";
   for (std::size_t k = 0; k < shear.record.snapshots.size(); ++k) {
     const auto& snapshot = shear.record.snapshots[k];
@@ -188,7 +233,8 @@ void add_analyze_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("input", options->input, "shear file (HDF5)")->required()->check(CLI::ExistingFile);
   command->add_option("--snapshots", options->snapshots_csv, "per-snapshot table (CSV)")->required();
   command->add_option("--angular", options->angular_csv, "angular functions P, <l>, <fn>, <ft> per snapshot (CSV)");
-  command->add_option("--pdf", options->pdf_csv, "pdf of fn/<fn> per snapshot, linear and log bins (CSV)");
+  command->add_option("--pdf", options->pdf_csv,
+                      "pdf of fn/<fn> per snapshot, all pairs and per class (s, d, t), linear and log bins (CSV)");
   command->add_option("--connectivity", options->connectivity_csv,
                       "P(c), the fraction of non-rattlers with c force-bearing contacts, per snapshot (CSV)");
   command->add_option("--angular-bins", options->angular_bins, "equal-solid-angle bins in cos(theta)")

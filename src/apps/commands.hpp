@@ -20,6 +20,8 @@ void add_shear_command(CLI::App& app, const Invocation& invocation);
 void add_analyze_command(CLI::App& app, const Invocation& invocation);
 void add_import_command(CLI::App& app, const Invocation& invocation);
 void add_export_command(CLI::App& app, const Invocation& invocation);
+void add_contacts_command(CLI::App& app, const Invocation& invocation);
+void add_vtk_command(CLI::App& app);
 
 // --provenance-config: validated JSON text (the study config the stage runs under)
 void add_provenance_config_option(CLI::App& command, std::string& config_json);

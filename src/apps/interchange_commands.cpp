@@ -75,6 +75,7 @@ struct ExportOptions {
   std::string particles;
   std::string contacts;
   std::string series;
+  std::string vertices;
   int snapshot = -1;  // -1: the last
   std::string config = "{}";
 };
@@ -114,7 +115,8 @@ void export_packing(const ExportOptions& options, const std::string& head) {
   PackingStage stage;
   const auto packing = read_packing(options.input, &stage);
   const std::string state = "# state: end of stage " + stage.name + "\n";
-  write_table(options.particles, particles_csv(packing, head + state), "particles");
+  if (!options.particles.empty()) write_table(options.particles, particles_csv(packing, head + state), "particles");
+  if (!options.vertices.empty()) write_table(options.vertices, vertices_csv(packing, head + state), "vertices");
 }
 
 // nullptr: no snapshot asked and none stored, the final state stands in for particles
@@ -153,15 +155,15 @@ void export_shear(const ExportOptions& options, const std::string& head) {
     const double time_step = time_step_of(shear.record, options.input);
     write_table(options.contacts, contacts_csv(snapshot->contacts, time_step, head + state), "contacts");
   }
-  if (!options.particles.empty())
-    write_table(options.particles, particles_csv(snapshot ? snapshot->packing : shear.final_state, head + state),
-                "particles");
+  const Packing& packing = snapshot ? snapshot->packing : shear.final_state;
+  if (!options.particles.empty()) write_table(options.particles, particles_csv(packing, head + state), "particles");
+  if (!options.vertices.empty()) write_table(options.vertices, vertices_csv(packing, head + state), "vertices");
   if (!options.series.empty()) write_table(options.series, series_csv(shear.record.series, head), "series");
 }
 
 void run_export(const ExportOptions& options, const Invocation& invocation) {
-  if (options.particles.empty() && options.contacts.empty() && options.series.empty())
-    throw std::invalid_argument("nothing to export: give --particles, --contacts and/or --series");
+  if (options.particles.empty() && options.contacts.empty() && options.series.empty() && options.vertices.empty())
+    throw std::invalid_argument("nothing to export: give --particles, --vertices, --contacts and/or --series");
   const Source source = source_of(options.input);
   const std::string head = provenance_comment({invocation.command_line, options.config, 0}) + source.comment;
   if (source.kind == "packing")
@@ -193,8 +195,8 @@ void add_import_command(CLI::App& app, const Invocation& invocation) {
                       "largest overlap accepted between two spheres or a sphere and a wall (m)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  command->add_option("--shapes", options->shapes, "shape library (HDF5) for polyhedron rows; polyhedra import "
-                                                   "arrives with the polyhedra engine")
+  command->add_option("--shapes", options->shapes, "shape library (HDF5) for polyhedron rows; importing polyhedra "
+                                                   "is not supported yet (use `polyshear deposit --shapes`)")
       ->check(CLI::ExistingFile);
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_import(*options, invocation); });
@@ -203,10 +205,15 @@ void add_import_command(CLI::App& app, const Invocation& invocation) {
 void add_export_command(CLI::App& app, const Invocation& invocation) {
   auto options = std::make_shared<ExportOptions>();
   auto* command = app.add_subcommand(
-      "export", "write tables (CSV) from a packing file (particles) or a shear file (series; particles and contacts of "
-                "a snapshot)");
+      "export", "write tables (CSV) from a packing file (particles, polyhedron vertices) or a shear file (series; "
+                "particles, polyhedron vertices and contacts of a snapshot). Columns: docs/file-formats.md");
   command->add_option("input", options->input, "packing or shear file (HDF5)")->required()->check(CLI::ExistingFile);
-  command->add_option("--particles", options->particles, "particle table (CSV)");
+  command->add_option("--particles", options->particles,
+                      "particle table (CSV): particle,[shape,]x,y,z,d,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz; the shape column "
+                      "(library shape index) only when the file holds polyhedra");
+  command->add_option("--vertices", options->vertices,
+                      "world-space vertices of every polyhedron (CSV): particle,x,y,z, one row per vertex, particle = "
+                      "index in file order; x_world = R(q) x_body + position, q = (qw,qx,qy,qz) of --particles");
   command->add_option("--contacts", options->contacts, "contact points of the snapshot (CSV; shear files)");
   command->add_option("--series", options->series, "time series of the shear (CSV; shear files)");
   command->add_option("--snapshot", options->snapshot,

@@ -9,6 +9,7 @@
 #include "apps/progress.hpp"
 #include "apps/step_options.hpp"
 #include "io/packing_file.hpp"
+#include "io/shape_library_file.hpp"
 #include "protocol/loading.hpp"
 
 namespace polyshear::apps {
@@ -18,6 +19,7 @@ struct DepositOptions {
   DepositParams params;
   std::vector<double> diameters{0.025, 0.0375, 0.05};
   std::vector<double> fractions{0.50, 0.34, 0.16};
+  std::string shapes;  // shape library file; empty: spheres
   std::string output;
   std::string config = "{}";
 };
@@ -28,16 +30,31 @@ void run_deposit(DepositOptions options, const Invocation& invocation) {
   options.params.sizes.clear();
   for (std::size_t k = 0; k < options.diameters.size(); ++k)
     options.params.sizes.push_back({options.diameters[k], options.fractions[k]});
-  auto packing = deposit_spheres(options.params);
+  const bool polyhedra = !options.shapes.empty();
+  Packing packing;
+  std::size_t library_size = 0;
+  if (polyhedra) {
+    const auto library = read_shape_library(options.shapes);
+    library_size = library.shapes.size();
+    packing = deposit_polyhedra(options.params, library.shapes);
+  } else {
+    packing = deposit_spheres(options.params);
+  }
   const Box box = box_of(packing);
   nlohmann::ordered_json report = {{"particles", packing.particles},
+                                   {"shape", polyhedra ? "polyhedra" : "spheres"},
                                    {"solid_fraction", solid_fraction(packing)},
                                    {"box", {box.extent().x(), box.extent().y(), box.extent().z()}},
                                    {"mean_diameter", mean_particle_diameter(packing)}};
+  if (polyhedra) {
+    report["shape_library"] = options.shapes;
+    report["library_shapes"] = library_size;
+    report["hulls"] = packing.scene.model.hulls.size();
+  }
   write_packing(options.output, packing, {"deposit", 0, 0, report.dump()},
                 {invocation.command_line, options.config, options.params.seed});
-  spdlog::info("deposited {} spheres at solid fraction {:.3f} in a {:.3f} x {:.3f} x {:.3f} m box -> {}",
-               packing.particles, solid_fraction(packing), box.extent().x(), box.extent().y(), box.extent().z(),
+  spdlog::info("deposited {} {} at solid fraction {:.3f} in a {:.3f} x {:.3f} x {:.3f} m box -> {}",
+               packing.particles, polyhedra ? "polyhedra" : "spheres", solid_fraction(packing), box.extent().x(), box.extent().y(), box.extent().z(),
                options.output);
 }
 
@@ -103,7 +120,10 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
 
 void add_deposit_command(CLI::App& app, const Invocation& invocation) {
   auto options = std::make_shared<DepositOptions>();
-  auto* command = app.add_subcommand("deposit", "place a loose, non-overlapping random packing of spheres in a box");
+  auto* command = app.add_subcommand(
+      "deposit",
+      "place a loose, non-overlapping random packing of spheres, or with --shapes of polyhedra drawn from a shape "
+      "library, in a box of six walls (random sequential addition, largest first)");
   auto& p = options->params;
   command->add_option("--particles,-n", p.particles, "number of particles")->check(CLI::Range(1, 100000000))->capture_default_str();
   command->add_option("--diameters", options->diameters, "diameters of the size classes (m)")->capture_default_str();
@@ -122,6 +142,12 @@ void add_deposit_command(CLI::App& app, const Invocation& invocation) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->add_option("--seed", p.seed, "random seed")->capture_default_str();
+  command->add_option("--shapes", options->shapes,
+                      "shape library (HDF5, from `polyshear shapes`): deposit polyhedra, each a uniformly drawn "
+                      "library shape scaled to its class's d, uniformly randomly oriented, placed so that bounding "
+                      "spheres do not overlap (the initial solid fraction is the polyhedra's true one, so it must "
+                      "be lower than for spheres, about 0.1). Absent: spheres")
+      ->check(CLI::ExistingFile);
   command->add_option("--output,-o", options->output, "packing file (HDF5)")->required();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_deposit(*options, invocation); });

@@ -37,6 +37,8 @@ std::string settings_of(const ShearOptions& options, const StepOptions& step) {
       {"tolerance", step.nlgs.tolerance},        {"max_sweeps", step.nlgs.max_sweeps},
       {"gravity", {step.gravity.x(), step.gravity.y(), step.gravity.z()}},
       {"alert_distance", step.alert_distance},   {"margin", step.margin},
+      {"face_points", step.polyhedra.face_points}, {"feature_tolerance", step.polyhedra.feature_tolerance},
+      {"wall_speed_limit", step.wall_speed_limit},
       {"snapshots", options.snapshots},          {"series_every", options.series_every}};
   return settings.dump();
 }

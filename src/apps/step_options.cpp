@@ -34,6 +34,21 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
       ->capture_default_str();
   command.add_option("--margin", flags.step.margin, "broad-phase skin (m); negative: 0.3 x the smallest radius")
       ->capture_default_str();
+  command.add_option("--wall-speed-limit", flags.step.wall_speed_limit,
+                     "largest inward speed of a stress-driven wall (m/s): bounds the overlap of each impact, "
+                     "(1 - theta) dt speed, during a compaction")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command.add_option("--face-points", flags.step.polyhedra.face_points,
+                     "polyhedra: points of a face-face or face-wall contact: 1 (centroid), 3 (largest triangle, the "
+                     "paper's), 4 (largest quadrilateral), 0 (the whole contact polygon)")
+      ->check(CLI::IsMember({0, 1, 3, 4}))
+      ->capture_default_str();
+  command.add_option("--feature-tolerance", flags.step.polyhedra.feature_tolerance,
+                     "polyhedra: a vertex within this fraction of the hull's size of its support plane belongs to "
+                     "the contact feature (when two faces count as parallel, an edge as lying on a face)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   command.add_option("--threads,-j", flags.threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
   command.add_option("--progress-every", flags.progress_interval, "seconds of wall time between progress lines")
       ->check(CLI::PositiveNumber)

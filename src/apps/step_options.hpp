@@ -9,6 +9,7 @@
 namespace polyshear::apps {
 
 struct SteppingFlags {
+  SteppingFlags() { step.wall_speed_limit = 0.25; }
   StepOptions step;
   ContactLaws laws;
   std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector

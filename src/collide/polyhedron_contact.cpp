@@ -609,14 +609,27 @@ bool hull_hull_contact(const ContactHull& a, const Pose& pose_a, const ContactHu
     s.edge_d[j] = -s.nb[b.edge_faces[j][1]];
     s.edge_dxc[j] = s.edge_d[j].cross(s.edge_c[j]);
   }
-  // Edge culling by the other body's bounding sphere. An edge pair can only beat the
-  // best face axis (s_face) with s_e >= s_face, and a realised edge-edge contact has
-  // its two crossing points |s_e| apart, so each edge passes within
-  // reach = max(alert, -s_face) of the other body, hence of its bounding sphere. The
-  // cull keeps the exact depth of overlapping pairs (their best axis is realised);
-  // for separated pairs it can only drop axes whose edges do not meet, whose
-  // separation is a lower bound anyway.
-  const double reach = std::max(alert_distance, -best);
+  // Edge culling by the other body's bounding sphere. A realised edge pair (its
+  // Minkowski face exists) has its closest points |s_e| apart, so an edge farther
+  // than reach = max(alert, -s_face) from the other body gives |s_e| > reach: either
+  // s_e < s_face (it cannot win) or s_e > alert (it would reject the pair). The cull
+  // is therefore exact only once the pair is known to be within the alert distance:
+  // here, when a vertex of one body lies inside the other (the pair overlaps). A
+  // separated pair, or one touching edge across edge, keeps every edge.
+  auto inside_b = [&](const Vec3& x) {
+    for (int j = 0; j < fb_count; ++j)
+      if (s.nb[j].dot(x) > s.db[j]) return false;
+    return true;
+  };
+  auto inside_a = [&](const Vec3& x) {
+    for (int i = 0; i < fa_count; ++i)
+      if (a.face_normals[i].dot(x) > a.face_offsets[i]) return false;
+    return true;
+  };
+  bool overlapping = false;
+  for (int k = 0; k < va_count && !overlapping; ++k) overlapping = inside_b(a.vertices[k]);
+  for (int j = 0; j < vb_count && !overlapping; ++j) overlapping = inside_a(s.vb[j]);
+  const double reach = overlapping ? std::max(alert_distance, -best) : std::numeric_limits<double>::infinity();
   auto segment_distance = [](const Vec3& p0, const Vec3& p1, const Vec3& c) {
     const Vec3 e = p1 - p0;
     const double along = std::clamp(e.dot(c - p0) / e.squaredNorm(), 0.0, 1.0);

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "protocol/detect.hpp"
+
 namespace polyshear {
 namespace {
 
@@ -66,8 +68,9 @@ class Header {
  public:
   Header(const std::vector<std::string>& names, const std::string& where) {
     if (std::find(names.begin(), names.end(), "shape") != names.end())
-      throw std::runtime_error(where + ": a 'shape' column means polyhedron rows; importing polyhedra arrives with "
-                               "the polyhedra engine, only spheres (x,y,z,d) can be imported so far");
+      throw std::runtime_error(where + ": a 'shape' column means polyhedron rows; importing polyhedra is not supported "
+                               "yet, only spheres (x,y,z,d); make polyhedron packings with `polyshear deposit "
+                               "--shapes`");
     for (std::size_t k = 0; k < names.size(); ++k) place(names[k], static_cast<int>(k), where);
     for (const auto& group : column_groups) check_group(group, where);
     width_ = names.size();
@@ -364,17 +367,65 @@ Packing packing_from_spheres(const std::vector<SphereRow>& rows, const SphereImp
   }
   packing.particles = static_cast<int>(rows.size());
   packing.density = import.density;
+  packing.library_shape.assign(rows.size(), -1);
   add_weighted_box_walls(packing, import.box.lo, import.box.hi, import.wall_mass_factor, wall_material);
   return packing;
 }
 
 std::string particles_csv(const Packing& packing, const std::string& head) {
-  auto csv = table(head, "particle,x,y,z,d,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz");
+  // polyhedra add a `shape` column: the library shape of each particle (-1 unknown)
+  const auto& shapes = packing.scene.model.shape;
+  const bool polyhedra = std::any_of(shapes.begin(), shapes.begin() + packing.particles,
+                                     [](ShapeKind kind) { return kind == ShapeKind::polyhedron; });
+  auto csv = table(head, polyhedra ? "particle,shape,x,y,z,d,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz"
+                                   : "particle,x,y,z,d,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz");
   const auto& state = packing.scene.state;
   for (std::size_t b = 0; b < std::size_t(packing.particles); ++b) {
     const Quat& q = state.orientation[b];
-    csv << b << ',' << state.position[b] << ',' << 2 * packing.scene.model.radius[b] << ',' << q.w() << ',' << q.x()
+    csv << b << ',';
+    if (polyhedra) csv << (b < packing.library_shape.size() ? packing.library_shape[b] : -1) << ',';
+    csv << state.position[b] << ',' << 2 * packing.scene.model.radius[b] << ',' << q.w() << ',' << q.x()
         << ',' << q.y() << ',' << q.z() << ',' << state.velocity[b] << ',' << state.angular_velocity[b] << '\n';
+  }
+  return csv.str();
+}
+
+std::string vertices_csv(const Packing& packing, const std::string& head) {
+  const auto& model = packing.scene.model;
+  const auto& state = packing.scene.state;
+  auto csv = table(head, "particle,x,y,z");
+  bool any = false;
+  for (std::size_t b = 0; b < std::size_t(packing.particles); ++b) {
+    if (model.shape[b] != ShapeKind::polyhedron) continue;
+    any = true;
+    const Mat3 rotation = state.orientation[b].toRotationMatrix();
+    for (const Vec3& v : model.hulls[std::size_t(model.hull[b])].vertices)
+      csv << b << ',' << Vec3(rotation * v + state.position[b]) << '\n';
+  }
+  if (!any) throw std::invalid_argument("the packing holds no polyhedra: no vertices to export");
+  return csv.str();
+}
+
+std::string detected_contacts_csv(const Packing& packing, const std::vector<ContactPoint>& points,
+                                  const std::string& head) {
+  auto csv = table(head, "pair,i,j,type,points,x,y,z,gap,nx,ny,nz");
+  static const char* const type_names[] = {"simple", "simple", "double", "triple"};
+  long pair = -1;
+  for (std::size_t start = 0, end = 0; start < points.size(); start = end) {
+    end = start;
+    while (end < points.size() && points[end].body_a == points[start].body_a &&
+           points[end].body_b == points[start].body_b)
+      ++end;
+    ++pair;
+    for (std::size_t k = start; k < end; ++k) {
+      const ContactPoint& point = points[k];
+      if (point.type < 1 || point.type > 3)
+        throw std::runtime_error("contact point " + std::to_string(k) + " has type " + std::to_string(point.type));
+      csv << pair << ',' << file_body_index(packing, point.body_a) << ',' << file_body_index(packing, point.body_b)
+          << ',' << type_names[point.type] << ',' << (end - start) << ',' << point.point << ',';
+      put(csv, point.gap);
+      csv << ',' << Vec3(point.frame.col(0)) << '\n';
+    }
   }
   return csv.str();
 }

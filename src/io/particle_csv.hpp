@@ -44,6 +44,15 @@ Packing packing_from_spheres(const std::vector<SphereRow>& rows, const SphereImp
 
 // Tables as text; `head` (the '# ' provenance lines) is written first.
 std::string particles_csv(const Packing& packing, const std::string& head);
+// World-space vertices of every polyhedron, one row per vertex: particle,x,y,z
+// (particle = index in file order; x_world = R(q) x_body + position). Throws
+// std::invalid_argument when the packing holds no polyhedra.
+std::string vertices_csv(const Packing& packing, const std::string& head);
+// Detected contact points (detect_contacts), one row per point:
+// pair,i,j,type,points,x,y,z,gap,nx,ny,nz with i, j file indices (walls -1..-6),
+// type simple|double|triple, points the pair's point count, n from i towards j.
+std::string detected_contacts_csv(const Packing& packing, const std::vector<ContactPoint>& points,
+                                  const std::string& head);
 // `time_step` turns the stored impulses into the local forces fn, ft1, ft2.
 std::string contacts_csv(const ContactSnapshot& contacts, double time_step, const std::string& head);
 std::string series_csv(const std::vector<SeriesRow>& series, const std::string& head);

@@ -111,6 +111,7 @@ void write_contacts(const h5::Group& group, const ContactSnapshot& contacts) {
   group.write("body_a", std::vector<std::int32_t>(contacts.body_a.begin(), contacts.body_a.end()), {m});
   group.write("body_b", std::vector<std::int32_t>(contacts.body_b.begin(), contacts.body_b.end()), {m});
   group.write("feature", std::vector<std::int32_t>(contacts.feature.begin(), contacts.feature.end()), {m});
+  group.write("type", std::vector<std::int32_t>(contacts.type.begin(), contacts.type.end()), {m});
   group.write("point", vectors(contacts.point), {m, 3});
   group.write("normal", vectors(contacts.normal), {m, 3});
   group.write("gap", contacts.gap, {m});
@@ -126,6 +127,11 @@ ContactSnapshot read_contacts(const h5::Group& group) {
   contacts.body_a.assign(a.begin(), a.end());
   contacts.body_b.assign(b.begin(), b.end());
   contacts.feature.assign(feature.begin(), feature.end());
+  auto type = group.read_int32("type");
+  if (type.size() != m) throw h5::Error(group.where("type") + ": one class per point expected");
+  for (std::int32_t value : type)
+    if (value < 1 || value > 3) throw h5::Error(group.where("type") + ": classes are 1, 2 or 3");
+  contacts.type.assign(type.begin(), type.end());
   contacts.point = read_vectors(group, "point", m);
   contacts.normal = read_vectors(group, "normal", m);
   contacts.gap = group.read_doubles("gap");
@@ -185,6 +191,7 @@ ContactSnapshot snapshot_contacts(const Packing& packing, const MoreauJean& step
     snapshot.body_a.push_back(file_index(packing, rows[k].body_a));
     snapshot.body_b.push_back(file_index(packing, rows[k].body_b));
     snapshot.feature.push_back(points[k].feature);
+    snapshot.type.push_back(points[k].type);
     snapshot.point.push_back(points[k].point);
     snapshot.normal.push_back(rows[k].frame.col(0));
     snapshot.gap.push_back(points[k].gap);

@@ -16,6 +16,7 @@ namespace polyshear {
 // particle index 0..N-1, walls -1..-6 (x-, x+, y-, y+, z-, z+).
 struct ContactSnapshot {
   std::vector<int> body_a, body_b, feature;  // [points]
+  std::vector<int> type;                     // [points] the pair's class: 1 simple, 2 double, 3 triple
   std::vector<Vec3> point, normal;           // [points] world; n from a to b
   std::vector<double> gap;                   // [points] m, negative when overlapping
   std::vector<Vec3> impulse;                 // [points] (r_n, r_t1, r_t2) on b over the step, N s

@@ -1,6 +1,8 @@
 #include "protocol/deposit.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <map>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -116,26 +118,36 @@ std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes
   return counts;
 }
 
-Packing deposit_spheres(const DepositParams& params) {
-  check(params);
+namespace {
+
+// The particles to place, largest first (random addition jams late on big ones):
+// the size class of each, ties kept in class order.
+std::vector<std::size_t> particle_classes(const DepositParams& params) {
   const auto counts = class_counts(params.particles, params.sizes);
+  std::vector<std::size_t> classes;
+  for (std::size_t k = 0; k < counts.size(); ++k) classes.insert(classes.end(), std::size_t(counts[k]), k);
+  std::stable_sort(classes.begin(), classes.end(), [&](std::size_t a, std::size_t b) {
+    return params.sizes[a].diameter > params.sizes[b].diameter;
+  });
+  return classes;
+}
 
-  // the diameters to place, largest first (random addition jams late on big ones)
-  std::vector<double> diameters;
-  for (std::size_t k = 0; k < counts.size(); ++k) diameters.insert(diameters.end(), counts[k], params.sizes[k].diameter);
-  std::stable_sort(diameters.begin(), diameters.end(), std::greater<>());
-  double solid_volume = 0;
-  for (double d : diameters) solid_volume += std::numbers::pi / 6 * d * d * d;
-
-  // compressed box: L x L x (aspect L) holding the solid at the target fraction;
-  // the deposit box is that box scaled so the solid fills it at the initial fraction
+// Compressed box: L x L x (aspect L) holding the solid at the target fraction; the
+// deposit box is that box scaled so the solid fills it at the initial fraction.
+Vec3 deposit_extent(const DepositParams& params, double solid_volume, double largest_diameter) {
   const double compressed_volume = solid_volume / params.target_solid_fraction;
   const double side = std::cbrt(compressed_volume / params.aspect_ratio);
   const double scale = std::cbrt(params.target_solid_fraction / params.initial_solid_fraction);
   const Vec3 extent = scale * Vec3(side, side, params.aspect_ratio * side);
-  if (extent.minCoeff() <= diameters.front())
+  if (extent.minCoeff() <= largest_diameter)
     throw std::runtime_error("deposit: the box is smaller than the largest particle; use more particles");
+  return extent;
+}
 
+// Random sequential addition of spheres of the given diameters (largest first) in
+// [0, extent], seeded by params.seed; the centres in the same order.
+std::vector<Vec3> place_bounding_spheres(const DepositParams& params, const std::vector<double>& diameters,
+                                         const Vec3& extent) {
   Rng rng(params.seed);
   Placement placement(extent, diameters.front());
   for (std::size_t n = 0; n < diameters.size(); ++n) {
@@ -151,15 +163,91 @@ Packing deposit_spheres(const DepositParams& params) {
                                std::to_string(diameters.size()) + " at initial solid fraction " +
                                std::to_string(params.initial_solid_fraction) + "; lower it");
   }
+  return placement.centres();
+}
+
+// Uniform on SO(3) (Shoemake 1992).
+Quat uniform_orientation(Rng& rng) {
+  const double u1 = rng.uniform01(), u2 = rng.uniform01(), u3 = rng.uniform01();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  const double t2 = 2 * std::numbers::pi * u2, t3 = 2 * std::numbers::pi * u3;
+  return Quat(b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)).normalized();
+}
+
+// Random streams of a polyhedron deposit besides the placement's Rng(seed).
+constexpr std::uint64_t shape_stream = 1;
+constexpr std::uint64_t orientation_stream = 2;
+
+}  // namespace
+
+Packing deposit_spheres(const DepositParams& params) {
+  check(params);
+  const auto classes = particle_classes(params);
+  std::vector<double> diameters;
+  for (std::size_t k : classes) diameters.push_back(params.sizes[k].diameter);
+  double solid_volume = 0;
+  for (double d : diameters) solid_volume += std::numbers::pi / 6 * d * d * d;
+  const Vec3 extent = deposit_extent(params, solid_volume, diameters.front());
+  const auto centres = place_bounding_spheres(params, diameters, extent);
 
   Packing packing;
   Scene& scene = packing.scene;
   const int particle_material = add_material(scene);
   const int wall_material = add_material(scene);
   for (std::size_t n = 0; n < diameters.size(); ++n)
-    add_sphere(scene, placement.centres()[n], diameters[n] / 2, params.density, particle_material);
+    add_sphere(scene, centres[n], diameters[n] / 2, params.density, particle_material);
   packing.particles = static_cast<int>(diameters.size());
   packing.density = params.density;
+  packing.library_shape.assign(diameters.size(), -1);
+  add_weighted_box_walls(packing, Vec3::Zero(), extent, params.wall_mass_factor, wall_material);
+  return packing;
+}
+
+Packing deposit_polyhedra(const DepositParams& params, const std::vector<LibraryShape>& library) {
+  check(params);
+  if (library.empty()) throw std::invalid_argument("deposit: the shape library is empty");
+  if (library.size() > std::size_t(INT_MAX)) throw std::invalid_argument("deposit: the shape library is too large");
+  for (std::size_t s = 0; s < library.size(); ++s)
+    if (!(library[s].volume > 0) || !(library[s].principal_moments.minCoeff() > 0) ||
+        library[s].poly.vertices.size() < 4 || library[s].poly.faces.size() < 4)
+      throw std::invalid_argument("deposit: library shape " + std::to_string(s) +
+                                  " is degenerate (needs >= 4 vertices and faces, positive volume and moments)");
+  const auto classes = particle_classes(params);
+  const std::size_t n = classes.size();
+  std::vector<double> diameters(n);
+  std::vector<int> shape(n);
+  Rng shapes = Rng::for_item(params.seed, shape_stream);
+  Rng orientations = Rng::for_item(params.seed, orientation_stream);
+  double solid_volume = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    diameters[p] = params.sizes[classes[p]].diameter;
+    shape[p] = shapes.uniform_int(0, static_cast<int>(library.size()) - 1);
+    solid_volume += library[std::size_t(shape[p])].volume * std::pow(diameters[p], 3);
+  }
+  const Vec3 extent = deposit_extent(params, solid_volume, diameters.front());
+  const auto centres = place_bounding_spheres(params, diameters, extent);
+
+  Packing packing;
+  Scene& scene = packing.scene;
+  const int particle_material = add_material(scene);
+  const int wall_material = add_material(scene);
+  std::map<std::pair<int, std::size_t>, int> hull_of;  // (library shape, size class) -> hull
+  for (std::size_t p = 0; p < n; ++p) {
+    const LibraryShape& source = library[std::size_t(shape[p])];
+    const double d = diameters[p];
+    auto [entry, is_new] = hull_of.try_emplace({shape[p], classes[p]}, -1);
+    if (is_new) {
+      entry->second = add_hull(scene, make_contact_hull(source.poly.vertices, source.poly.faces, d));
+      packing.hull_library_shape.push_back(shape[p]);
+    }
+    const double d5 = d * d * d * d * d;
+    add_polyhedron(scene, entry->second, centres[p], uniform_orientation(orientations),
+                   params.density * source.volume * d * d * d, params.density * d5 * source.principal_moments,
+                   particle_material);
+  }
+  packing.particles = static_cast<int>(n);
+  packing.density = params.density;
+  packing.library_shape = shape;
   add_weighted_box_walls(packing, Vec3::Zero(), extent, params.wall_mass_factor, wall_material);
   return packing;
 }

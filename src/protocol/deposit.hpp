@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "shape/polyhedron.hpp"
 
 namespace polyshear {
 
@@ -33,7 +34,9 @@ struct Packing {
   Scene scene;
   std::array<int, 6> walls{};
   int particles = 0;
-  double density = 0;  // of every particle, kg/m^3
+  double density = 0;                    // of every particle, kg/m^3
+  std::vector<int> library_shape;        // [particles] library shape of each polyhedron, -1 for spheres
+  std::vector<int> hull_library_shape;   // [scene.model.hulls] library shape each hull was made from, -1 unknown
 };
 
 // Adds the six box walls of [lo, hi] to a packing whose particles are in place, each
@@ -48,5 +51,16 @@ std::vector<int> class_counts(int particles, const std::vector<SizeClass>& sizes
 // Throws std::invalid_argument for bad parameters and std::runtime_error when the
 // random sequential placement cannot reach the requested initial solid fraction.
 Packing deposit_spheres(const DepositParams& params);
+
+// The same deposit with polyhedra of the shape library (each stored at d = 1 in its
+// principal frame): every particle draws a library shape (uniformly, seeded, its own
+// random stream), a uniformly random orientation and the size d of its class. The box
+// is sized as for spheres from the particles' true solid volume (sum of volume x d^3),
+// so the initial solid fraction is that of the polyhedra; placement keeps bounding
+// spheres (radius d/2) apart, so a polyhedron deposit needs a lower initial solid
+// fraction than a sphere one (about 0.35 x the spheres' for ellipsoid-like grains).
+// One hull per (library shape, size class) drawn; mass = density x volume x d^3,
+// principal inertia = density x principal_moments x d^5.
+Packing deposit_polyhedra(const DepositParams& params, const std::vector<LibraryShape>& library);
 
 }  // namespace polyshear

@@ -39,6 +39,7 @@ Quat rotated(const Quat& orientation, const Vec3& rotation) {
 StepOptions resolved(const Scene& scene, StepOptions options) {
   if (!(options.theta >= 0.5 && options.theta <= 1)) throw std::invalid_argument("theta must lie in [0.5, 1]");
   if (!(options.time_step > 0)) throw std::invalid_argument("time step must be positive");
+  if (!(options.wall_speed_limit > 0)) throw std::invalid_argument("the wall speed limit must be positive");
   double smallest_radius = INFINITY;
   for (std::size_t body = 0; body < scene.model.shape.size(); ++body)
     if (scene.model.shape[body] != ShapeKind::plane)
@@ -188,7 +189,8 @@ void MoreauJean::prepare_bodies() {
         const Vec3& normal = model.normal[b];
         const double push = loading.drive_value[b] * wall_area(scene_, state.position, body);
         inverse_mass_[b] = normal * normal.transpose() / model.mass[b];
-        state.velocity[b] = (normal.dot(state.velocity[b]) + h * push / model.mass[b]) * normal;
+        const double speed = normal.dot(state.velocity[b]) + h * push / model.mass[b];
+        state.velocity[b] = std::min(speed, options_.wall_speed_limit) * normal;
         break;
       }
       case Drive::velocity:

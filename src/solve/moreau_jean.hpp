@@ -6,7 +6,9 @@
 // One step of length h, theta in [0.5, 1]:
 //   1. predicted configuration  q_m = q^n + (1 - theta) h v^n   (rotations by the exponential map)
 //   2. free velocities  v_free = v^n + h M^-1 (f_ext - omega x I omega), forces taken at q_m
-//      (a stress-driven wall gets f = sigma * area(q_m) along its normal)
+//      (a stress-driven wall gets f = sigma * area(q_m) along its normal, its inward
+//      free speed capped at wall_speed_limit; contacts only push it back, so the cap
+//      holds after the solve too)
 //   3. contact detection at q_m: gaps g_m, frames, lever arms, for every point with
 //      g_m <= max(alert distance, 4 h s_max), s_max the largest body surface speed
 //      (start or free, |v| + |omega| R): no contact can close within the step unseen
@@ -34,6 +36,7 @@
 // Nothing is allocated inside step() once the contact and grid-cell counts have
 // peaked (vectors keep their capacity).
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -56,6 +59,10 @@ struct StepOptions {
   double alert_distance = -1;
   double margin = -1;
   PolyhedronContactOptions polyhedra;  // points per face contact, feature tolerance
+  // Largest inward speed of a stress-driven wall (m/s). A wall driven across a loose
+  // packing accelerates without bound, and each impact at speed u overlaps by
+  // (1 - theta) h u: the cap bounds the overlap a compaction leaves behind.
+  double wall_speed_limit = INFINITY;
   NlgsOptions nlgs;
 };
 

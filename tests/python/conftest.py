@@ -1,4 +1,5 @@
 """Shared fixtures: the repository, the built program, and a runner for it."""
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -7,7 +8,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-PROGRAM = ROOT / "build" / "polyshear"
+# POLYSHEAR_PROGRAM names another build of the program (a private build directory)
+PROGRAM = Path(os.environ.get("POLYSHEAR_PROGRAM", ROOT / "build" / "polyshear"))
 PYTHON = "/usr/bin/python3"
 
 

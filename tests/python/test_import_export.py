@@ -66,7 +66,7 @@ def test_import_accepts_overlaps_within_the_tolerance(polyshear, tmp_path):
     ("x,y,d", "missing column(s) z"),
     ("x,y,z,d,x", "column 'x' appears twice"),
     ("x,y,z,d,qw,qx", "missing qy,qz"),
-    ("shape,x,y,z,qw,qx,qy,qz,d", "polyhedra arrives with the polyhedra engine"),
+    ("shape,x,y,z,qw,qx,qy,qz,d", "importing polyhedra is not supported yet"),
 ])
 def test_import_refuses_a_bad_header(polyshear, tmp_path, header, problem):
     error = refused_import(polyshear, tmp_path, "# comment\n" + header + "\n")

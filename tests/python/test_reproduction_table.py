@@ -10,7 +10,7 @@ import pytest
 import reproduction_table
 
 HEADER = "# polyshear 0.1.0 (git abc)\n# seed: 3\n"
-MISSING_S1 = "S1 not run: polyhedra not yet in the engine"
+MISSING_S1 = "S1 not run in this study"
 
 
 def write(path, table):
@@ -148,7 +148,7 @@ def test_the_table_holds_the_known_values_and_deviations(tmp_path):
 
 def test_a_missing_s1_keeps_its_rows_with_ours_empty_and_the_note(tmp_path):
     table = build(tmp_path, *s2_files(tmp_path))
-    s1 = table[table["sample"].isin(["S1", "S2/S1"]) & ~table.quantity.str.contains("per particle")]
+    s1 = table[table["sample"].isin(["S1", "S2/S1", "S1/S2"]) & ~table.quantity.str.contains("per particle")]
     assert len(s1) >= 20
     assert (s1.ours == "").all() and (s1.deviation == "").all()
     assert s1.note.str.contains(MISSING_S1).all()
@@ -162,7 +162,7 @@ def test_a_missing_s1_keeps_its_rows_with_ours_empty_and_the_note(tmp_path):
 
 def test_no_sample_at_all_still_lists_every_paper_number(tmp_path):
     table = build(tmp_path, shapes=False)
-    assert set(table["sample"]) == {"S1", "S2", "S2/S1"}
+    assert set(table["sample"]) == {"S1", "S2", "S2/S1", "S1/S2"}
     assert (table.ours == "").all()
     assert row(table, "q/p at the critical state", "S2").note == "S2 not run in this study"
 
@@ -221,3 +221,45 @@ def test_a_packing_without_its_report_stops_naming_it(tmp_path):
     packing(arguments[5], report={"solid_fraction": 0.6})
     with pytest.raises(SystemExit, match=r"compress.h5: /stage@report lacks \['H0_over_mean_d'"):
         build(tmp_path, *arguments)
+
+
+def s1_snapshots_table():
+    """Class columns: the critical window (eps_q 0.32, 0.4) averages to f_s 0.6, f_d 0.2,
+    f_t 0.2; q_s/p 0.1 and q_d/p + q_t/p 0.15; a'_s turns negative between eps_q 0.05
+    (0.02) and 0.32 (-0.025) at 0.05 + 0.27 * 0.02/0.045 = 0.17."""
+    table = snapshots_table()
+    table = table.assign(k_s=[0.75, 0.71, 0.69], k_d=[0.14, 0.15, 0.15], k_t=[0.11, 0.14, 0.16],
+                         f_s=[0.7, 0.62, 0.58], f_d=[0.15, 0.2, 0.2], f_t=[0.15, 0.18, 0.22],
+                         q_s_over_p=[0.1, 0.11, 0.09], q_d_over_p=[0.05, 0.07, 0.07], q_t_over_p=[0.05, 0.08, 0.08],
+                         a_prime_s=[0.02, -0.025, -0.03], a_prime_d=[0.01, 0.03, 0.05], a_prime_t=[0.01, 0.04, 0.04],
+                         k_s_strong=0.15, k_d_strong=[0.07, 0.08, 0.06], k_t_strong=[0.08, 0.1, 0.1],
+                         k_s_weak=[0.6, 0.56, 0.54], k_d_weak=0.07, k_t_weak=[0.03, 0.05, 0.05])
+    return table
+
+
+def test_the_class_rows_of_s1_and_the_ratio_of_strengths(tmp_path):
+    s2 = s2_files(tmp_path)
+    folder = tmp_path / "s1"
+    folder.mkdir()
+    series = series_table()
+    series["q_over_p"] *= 2
+    s1 = ["--sample", "S1", write(folder / "S1_series.csv", series),
+          write(folder / "S1_snapshots.csv", s1_snapshots_table()),
+          write(folder / "S1_connectivity.csv", connectivity_table()), packing(folder / "compress.h5")]
+    table = build(tmp_path, *s1, *s2)
+    assert value(row(table, "f_s/f_t, critical state", "S1").ours) == pytest.approx(0.6 / 0.2)
+    assert value(row(table, "f_s/f_d, critical state", "S1").ours) == pytest.approx(0.6 / 0.2)
+    assert value(row(table, "f_s/(f_d + f_t), critical state", "S1").ours) == pytest.approx(1.5)
+    assert value(row(table, "(q_d + q_t)/q_s, critical state (paper: above 1)", "S1").ours) == pytest.approx(1.5)
+    a_d = row(table, "a'_d, signed fabric anisotropy of double contacts, critical state", "S1")
+    assert value(a_d.ours) == pytest.approx(0.04) and value(a_d.deviation) == pytest.approx(0, abs=1e-12)
+    assert value(row(table, "eps_q where a'_s turns negative", "S1").ours) == pytest.approx(0.05 + 0.27 * 0.02 / 0.045)
+    assert value(row(table, "k_s^W, weak simple contacts, critical state", "S1").ours) == pytest.approx(0.55)
+    assert value(row(table, "k_t^S/k_t^W, critical state", "S1").ours) == pytest.approx(2.0)
+    assert value(row(table, "k_t, triple contacts, critical state", "S1").ours) == pytest.approx(0.15)
+    assert value(row(table, "q/p(S1)/q/p(S2) at the critical state", "S1/S2").ours) == pytest.approx(2.0)
+    peak = row(table, "q/p at the stress peak (paper: no number, see its Fig. 4)", "S1")
+    assert value(peak.ours) > 0.5 and peak.paper == "" and peak.deviation == ""
+    assert "the paper states no number" in peak.note
+    # S2's table lacks the class columns: its S1-only rows do not exist, and nothing breaks
+    assert "S2" not in set(table[table.quantity.str.startswith("f_s/f_t")]["sample"])

@@ -22,8 +22,11 @@ LOGS = f"{RESULTS}/logs"
 BENCHMARKS = f"{RESULTS}/benchmarks"
 POLYSHEAR = "build/polyshear"
 SHAPES = config["shapes"]
-# the samples this build can run: S2 (spheres); S1 needs polyhedra in the engine
-SAMPLES = ["S2"]
+# the samples of the study, in paper order: S1 polyhedra, S2 spheres (each enabled
+# unless samples.<S>.enabled is false)
+SAMPLES = [name for name in ("S1", "S2") if config["samples"][name]["enabled"]]
+# samples made of polyhedra: their deposit draws shapes from the library
+POLYHEDRON_SAMPLES = ["S1"]
 
 
 wildcard_constraints:
@@ -55,17 +58,26 @@ def physics_flags(wildcards):
         f" --restitution {physics['restitution']} --dt {physics['dt']} --theta {physics['theta']}"
         f" --tolerance {physics['tolerance']} --max-sweeps {physics['max_sweeps']}"
         f" --gravity {physics['gravity']} --confining {physics['confining']}"
+        f" --face-points {physics['face_points']} --feature-tolerance {physics['feature_tolerance']}"
+        f" --wall-speed-limit {physics['wall_speed_limit']}"
     )
+
+
+def deposit_shapes(wildcards):
+    """The shape library a sample's deposit draws from (none for spheres)."""
+    return [f"{RESULTS}/shapes.h5"] if wildcards.sample in POLYHEDRON_SAMPLES else []
 
 
 def deposit_flags(wildcards):
     deposit = config["deposit"]
     sample = config["samples"][wildcards.sample]
+    initial = sample.get("initial_solid_fraction", deposit["initial_solid_fraction"])
+    shapes = "".join(f" --shapes {shlex.quote(path)}" for path in deposit_shapes(wildcards))
     return (
-        f"--particles {sample['particles']} --seed {config['seed']}"
+        f"--particles {sample['particles']} --seed {config['seed']}{shapes}"
         f" --diameters {' '.join(map(str, deposit['diameters']))}"
         f" --fractions {' '.join(map(str, deposit['fractions']))}"
-        f" --density {deposit['density']} --initial-solid-fraction {deposit['initial_solid_fraction']}"
+        f" --density {deposit['density']} --initial-solid-fraction {initial}"
         f" --target-solid-fraction {deposit['target_solid_fraction']}"
         f" --aspect-ratio {deposit['aspect_ratio']} --wall-mass-factor {deposit['wall_mass_factor']}"
     )

@@ -25,9 +25,15 @@ rule series_figure:
         "../scripts/series_figures.py"
 
 
+# the contact-class figures (16-18, 20, 21) are the polyhedra sample's: drawn only
+# when S1 is one of the study's samples
+CLASS_SAMPLES = [sample for sample in SAMPLES if sample in POLYHEDRON_SAMPLES]
+CLASS_FIGURES = ["fig16", "fig17", "fig18", "fig20", "fig21"] if CLASS_SAMPLES else []
+
+
 rule figures_all:
     input:
-        expand(f"{RESULTS}/figures/{{figure}}.{{ext}}", figure=["fig04", "fig05", "fig06", "fig07", "fig08", "fig11", "fig12", "fig13", "fig15"], ext=["png", "pdf"]),
+        expand(f"{RESULTS}/figures/{{figure}}.{{ext}}", figure=["fig04", "fig05", "fig06", "fig07", "fig08", "fig11", "fig12", "fig13", "fig15"] + CLASS_FIGURES, ext=["png", "pdf"]),
 
 
 rule anisotropy_figure:
@@ -147,3 +153,52 @@ rule force_pdf_figure:
         "../envs/figures.yaml"
     script:
         "../scripts/fig15_force_pdf.py"
+
+
+# Figures 16, 17, 18, 21 (contact classes against eps_q) and 20 (per-class force pdfs),
+# from the analysis tables of the polyhedra sample.
+
+
+rule class_figure:
+    input:
+        expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=CLASS_SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig16|fig17|fig18|fig21",
+    params:
+        samples=CLASS_SAMPLES,
+        figure=lambda wildcards: wildcards.figure,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/class_figures.py"
+
+
+rule class_pdf_figure:
+    input:
+        expand(f"{RESULTS}/tables/{{sample}}_force_pdf.csv", sample=CLASS_SAMPLES),
+    output:
+        png=f"{RESULTS}/figures/{{figure}}.png",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+    wildcard_constraints:
+        figure="fig20",
+    params:
+        samples=CLASS_SAMPLES,
+        dpi=config["figures"]["dpi"],
+    log:
+        f"{LOGS}/{{figure}}.log",
+    benchmark:
+        f"{BENCHMARKS}/{{figure}}.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/fig20_class_pdf.py"

@@ -4,6 +4,7 @@
 rule deposit:
     input:
         program=POLYSHEAR,
+        shapes=deposit_shapes,
     output:
         f"{RESULTS}/{{sample}}/deposit.h5",
     params:

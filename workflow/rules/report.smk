@@ -1,7 +1,8 @@
 # The study's report: every figure and the main tables on one HTML page.
 
-REPORT_FIGURES = ["fig02", "shape_library", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig11",
-                  "fig12", "fig13", "fig14", "fig15"]
+REPORT_FIGURES = (["fig01"] if CLASS_SAMPLES else []) + [
+    "fig02", "shape_library", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig11", "fig12", "fig13",
+    "fig14", "fig15"] + (["fig16", "fig17", "fig18", "fig19", "fig20", "fig21"] if CLASS_SAMPLES else [])
 
 
 rule report:

@@ -1,5 +1,5 @@
 # The reproduction table: every number the paper states beside ours, from the tables
-# of protocol.smk and shapes.smk. A sample not in SAMPLES (S1 today) keeps its rows,
+# of protocol.smk and shapes.smk. A sample not in SAMPLES keeps its rows,
 # with `ours` empty and the reason in the note.
 
 

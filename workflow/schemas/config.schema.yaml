@@ -87,20 +87,53 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: the samples to prepare and shear (S1 polyhedra arrive with the polyhedra engine)
+    description: the samples to prepare and shear, S1 polyhedra and S2 spheres, same size distribution
     properties:
+      S1:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: the polyhedron sample (shapes drawn uniformly from the shape library)
+        properties:
+          enabled:
+            type: boolean
+            default: true
+            description: prepare and shear this sample
+          particles:
+            type: integer
+            minimum: 10
+            maximum: 10000000
+            default: 2000
+            description: number of polyhedra (paper 36 933)
+          initial_solid_fraction:
+            type: number
+            minimum: 0.01
+            maximum: 0.5
+            default: 0.08
+            description: >-
+              true solid fraction of the polyhedra's deposit; their bounding spheres (d/2) must not overlap,
+              so it is lower than the spheres' (a grain fills about a third of its bounding sphere)
       S2:
         type: object
         additionalProperties: false
         default: {}
         description: the sphere sample
         properties:
+          enabled:
+            type: boolean
+            default: true
+            description: prepare and shear this sample
           particles:
             type: integer
             minimum: 10
             maximum: 10000000
             default: 2000
             description: number of spheres (paper 19 998)
+          initial_solid_fraction:
+            type: number
+            minimum: 0.01
+            maximum: 0.5
+            description: solid fraction of the deposit; absent, deposit.initial_solid_fraction
   deposit:
     type: object
     additionalProperties: false
@@ -209,6 +242,31 @@ properties:
         maximum: 1000
         default: 0
         description: gravity in m/s^2 along -z (paper 0)
+      wall_speed_limit:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 0.25
+        description: >-
+          largest inward speed of a stress-driven wall in m/s; each impact overlaps by (1 - theta) dt
+          speed, so 0.25 keeps it under 1e-3 of the smallest grain at the default dt
+      face_points:
+        type: integer
+        minimum: 0
+        maximum: 4
+        enum: [0, 1, 3, 4]
+        default: 3
+        description: >-
+          polyhedra, points of a face-face or face-wall contact: 1 (centroid), 3 (largest triangle, the
+          paper's), 4 (largest quadrilateral), 0 (the whole contact polygon)
+      feature_tolerance:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 1.0e-3
+        description: >-
+          polyhedra, a vertex within this fraction of the hull's size of its support plane belongs to the
+          contact feature (when two faces count as parallel, an edge as lying on a face)
   compress:
     type: object
     additionalProperties: false

@@ -83,6 +83,17 @@ def _cross_checks(config):
     low, high = deposit.get("initial_solid_fraction", 0.25), deposit.get("target_solid_fraction", 0.6)
     if isinstance(low, (int, float)) and isinstance(high, (int, float)) and low >= high:
         problems.append(f"deposit.initial_solid_fraction = {low} must be below deposit.target_solid_fraction = {high}")
+    samples = config.get("samples", {})
+    for name, sample in samples.items() if isinstance(samples, dict) else []:
+        low = sample.get("initial_solid_fraction") if isinstance(sample, dict) else None
+        if isinstance(low, (int, float)) and isinstance(high, (int, float)) and low >= high:
+            problems.append(
+                f"samples.{name}.initial_solid_fraction = {low} must be below deposit.target_solid_fraction = {high}"
+            )
+    if isinstance(samples, dict) and not any(
+        sample.get("enabled", True) for sample in (samples.get(n, {}) for n in ("S1", "S2")) if isinstance(sample, dict)
+    ):
+        problems.append("samples: S1 and S2 are both disabled (enabled: false); enable at least one")
     return problems
 
 

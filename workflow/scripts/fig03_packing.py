@@ -5,7 +5,10 @@ The spheres are drawn by an orthographic projection of our own: painter's order 
 depth, each sphere its exact projected disc (data units) shaded by a few nested discs
 offset towards the light. That renders tens of thousands of spheres in seconds with
 correct occlusion, which matplotlib's mplot3d (scatter sizes in points, per-artist
-depth sorting) does not."""
+depth sorting) does not. Polyhedra (the packing's /hulls, posed by each particle's
+position and orientation) are drawn the same way: particles in painter's order by
+the depth of their centres, each its front-facing triangles (a convex body hides its
+own back faces exactly), Lambert-shaded by the angle of the face to the light."""
 import argparse
 import sys
 from pathlib import Path
@@ -15,9 +18,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
+from matplotlib.collections import EllipseCollection, LineCollection, PolyCollection  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from geometry import polyhedron_volume, world_polyhedra  # noqa: E402
 from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
 
 COLOUR = {"S1": np.array([0.62, 0.58, 0.52]), "S2": np.array([0.40, 0.58, 0.80])}
@@ -29,21 +33,25 @@ VECTOR_LIMIT = 40000  # discs above which the PDF's spheres are rasterised
 
 
 def read_packing(path):
-    """Centres (relative to the box's lower corner), diameters and box extent."""
+    """Centres (relative to the box's lower corner), diameters, box extent and the
+    polyhedra {particle: (world vertices relative to the corner, faces)}."""
     with open_polyshear_h5(path, "packing") as handle:
         try:
             shape = handle["particles/shape"][()]
             position = handle["particles/position"][()]
             diameter = handle["particles/diameter"][()]
             walls = handle["walls/position"][()]
+            polyhedra = world_polyhedra(handle)
         except KeyError as error:
             raise SystemExit(f"error: {path}: missing dataset ({error})")
     if len(diameter) == 0:
         raise SystemExit(f"error: {path}: the packing has no particles")
-    if np.any(shape != 0):
-        raise SystemExit(f"error: {path}: holds polyhedra, which this figure does not render yet")
+    missing = [k for k in np.flatnonzero(shape != 0) if int(k) not in polyhedra]
+    if missing:
+        raise SystemExit(f"error: {path}: particle {missing[0]} is a polyhedron without a hull")
     lower, upper = box_of_walls(walls)
-    return position - lower, diameter, upper - lower
+    polyhedra = {k: (v - lower, f) for k, (v, f) in polyhedra.items()}
+    return position - lower, diameter, upper - lower, polyhedra
 
 
 def box_of_walls(walls):
@@ -54,9 +62,13 @@ def box_of_walls(walls):
     return lower, upper
 
 
-def solid_fraction(diameter, extent):
-    """Volume of the spheres over the volume of the box."""
-    return float(np.sum(np.pi * np.asarray(diameter) ** 3 / 6) / np.prod(extent))
+def solid_fraction(diameter, extent, polyhedra=None):
+    """Volume of the particles (spheres of their diameter, polyhedra of their hull)
+    over the volume of the box."""
+    polyhedra = polyhedra or {}
+    volume = sum(np.pi * d ** 3 / 6 for k, d in enumerate(np.asarray(diameter, float)) if k not in polyhedra)
+    volume += sum(polyhedron_volume(v, f) for v, f in polyhedra.values())
+    return float(volume / np.prod(extent))
 
 
 def view_basis(elevation, azimuth):
@@ -84,8 +96,31 @@ def box_edges(extent, towards):
     return edges
 
 
-def draw_packing(axes, position, diameter, extent, colour, elevation=18.0, azimuth=-58.0):
+def polyhedron_polygons(position, polyhedra, colour, right, up, towards):
+    """The front faces of every polyhedron, far particles first, as screen polygons and
+    their Lambert-shaded colours."""
+    light = -0.55 * right + 0.65 * up + 0.9 * towards
+    light /= np.linalg.norm(light)
+    polygons, colours = [], []
+    for particle in sorted(polyhedra, key=lambda k: position[k] @ towards):
+        vertices, faces = polyhedra[particle]
+        corners = vertices[faces]  # [F, 3, 3]
+        normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        front = normal @ towards > 0
+        shade = 0.35 + 0.65 * np.clip(normal[front] @ light, 0, 1)
+        screen = np.stack([corners[front] @ right, corners[front] @ up], axis=-1)
+        polygons.extend(screen)
+        colours.extend(np.clip(shade[:, None] * colour[None, :] * 1.25, 0, 1))
+    return polygons, colours
+
+
+def draw_packing(axes, position, diameter, extent, colour, elevation=18.0, azimuth=-58.0, polyhedra=None):
+    polyhedra = polyhedra or {}
     right, up, towards = view_basis(elevation, azimuth)
+    if polyhedra:
+        spheres = np.array([k not in polyhedra for k in range(len(diameter))])
+        position, diameter = position[spheres], diameter[spheres]
     screen = np.column_stack([position @ right, position @ up])
     order = np.argsort(position @ towards)  # farthest first
     radius = diameter[order] / 2
@@ -113,6 +148,13 @@ def draw_packing(axes, position, diameter, extent, colour, elevation=18.0, azimu
                                 linewidths=widths, zorder=2)
     spheres.set_rasterized(len(sizes) > VECTOR_LIMIT)
     axes.add_collection(spheres)
+    if polyhedra:
+        full_position = {k: v.mean(axis=0) for k, (v, _) in polyhedra.items()}
+        polygons, shades = polyhedron_polygons(full_position, polyhedra, colour, right, up, towards)
+        faces_drawn = PolyCollection(polygons, facecolors=shades, edgecolors=(0.1, 0.1, 0.15, 0.35),
+                                     linewidths=0.15, zorder=2)
+        faces_drawn.set_rasterized(len(polygons) > 10 * VECTOR_LIMIT)
+        axes.add_collection(faces_drawn)
     visible = [np.array([[s @ right, s @ up], [e @ right, e @ up]]) for s, e, hidden in box_edges(extent, towards)
                if not hidden]
     axes.add_collection(LineCollection(visible, colors="0.15", linewidths=0.8, zorder=3))
@@ -147,13 +189,13 @@ def draw_triad(axes, right, up, origin, length):
 
 def packing_figure(samples):
     columns = len(samples)
-    spans = [np.subtract(*panel_limits(extent)[::-1]) for _, _, extent in samples.values()]
+    spans = [np.subtract(*panel_limits(sample[2])[::-1]) for sample in samples.values()]
     ratio = max(span[1] / span[0] for span in spans)
     figure, panels = plt.subplots(1, columns, figsize=(2.6 * columns, 0.45 + 2.6 * ratio), squeeze=False)
-    for axes, (name, (position, diameter, extent)) in zip(panels[0], samples.items()):
-        draw_packing(axes, position, diameter, extent, COLOUR.get(name, COLOUR["S1"]))
+    for axes, (name, (position, diameter, extent, polyhedra)) in zip(panels[0], samples.items()):
+        draw_packing(axes, position, diameter, extent, COLOUR.get(name, COLOUR["S1"]), polyhedra=polyhedra)
         axes.set_title(f"{LABEL.get(name, name)}\nN = {len(diameter)},"
-                       f" $\\rho$ = {solid_fraction(diameter, extent):.3f}", fontsize=8)
+                       f" $\\rho$ = {solid_fraction(diameter, extent, polyhedra):.3f}", fontsize=8)
     figure.tight_layout()
     return figure
 

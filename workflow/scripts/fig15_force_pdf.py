@@ -47,7 +47,10 @@ def numeric_table(path, columns, what, numeric):
 def last_pdf(pdf_path, snapshots_path):
     """The pdf rows of the last snapshot, with finite positive f and density, and that
     snapshot's row of the snapshot table."""
-    pdf = numeric_table(pdf_path, PDF, "force pdf", ["snapshot", "epsq", "f", "density"])
+    columns = PDF + (["class"] if "class" in read_table(pdf_path, PDF, "force pdf").columns else [])
+    pdf = numeric_table(pdf_path, columns, "force pdf", ["snapshot", "epsq", "f", "density"])
+    if "class" in pdf.columns:  # the per-class rows (fig20's) are not this figure's
+        pdf = pdf[pdf["class"].astype(str) == "all"]
     snapshots = numeric_table(snapshots_path, SNAPSHOT, "snapshot", SNAPSHOT)
     index = pdf["snapshot"].max()
     rows = pdf[pdf["snapshot"] == index]

@@ -27,6 +27,18 @@ CAPTIONS = {
     "fig13": "q/p against the stress-force-fabric prediction (2/5)(a + a_l + a_n + a_t) (paper figure 13).",
     "fig14": "Force map: branch segments of a vertical slab, width proportional to f_n (paper figure 14).",
     "fig15": "Pdf of the normal forces, log-linear and log-log, with the fits (paper figure 15).",
+    "fig01": "Simple, double and triple contacts between two polyhedra, the strongest pair of each class of the "
+             "last S1 snapshot: contact points red, normal black (paper figure 1).",
+    "fig16": "Partial shear stresses q_s/p, q_d/p, q_t/p and their sum against the shear strain (paper figure 16).",
+    "fig17": "Proportions k_s, k_d, k_t (dashed) and relative mean forces f_s, f_d, f_t (full) against the shear "
+             "strain (paper figure 17).",
+    "fig18": "Signed partial fabric anisotropies a'_s, a'_d, a'_t against the shear strain (paper figure 18).",
+    "fig19": "Force map coloured by contact class: simple red, double green, triple blue, width proportional to "
+             "f_n (paper figure 19).",
+    "fig20": "Pdfs of the normal force at simple, double and triple contacts, log-linear and log-log "
+             "(paper figure 20).",
+    "fig21": "Proportions of each class in the strong (f_n > <f_n>, full) and weak (dashed) networks against the "
+             "shear strain (paper figure 21).",
 }
 
 

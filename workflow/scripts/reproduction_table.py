@@ -4,7 +4,7 @@ tables can give, beside ours and the deviation, one row per number and sample.
 Inputs, per sample (`--sample NAME SERIES SNAPSHOTS CONNECTIVITY COMPRESS_H5`,
 repeatable): the series, snapshot and connectivity tables of `polyshear export` and
 `polyshear analyze`, and the compressed packing (its /stage@report). A sample the
-paper has but the command does not name (S1 today) keeps its rows with `ours` empty
+paper has but the command does not name keeps its rows with `ours` empty
 and a note saying why. `--shapes` names the shape-library summary
 (shape_statistics.csv) for the paper's per-particle vertex and face counts.
 
@@ -43,7 +43,12 @@ CONNECTIVITY = ["snapshot", "epsq", "c", "P"]
 REPORT = ["solid_fraction", "H0_over_mean_d", "H_over_L", "box"]
 SHAPES = ["quantity", "count", "mean", "min", "max"]
 PAPER_SAMPLES = ["S1", "S2"]
-MISSING = {"S1": "S1 not run: polyhedra not yet in the engine", "S2": "S2 not run in this study"}
+MISSING = {"S1": "S1 not run in this study", "S2": "S2 not run in this study"}
+# the optional columns of the snapshot tables (written by polyshear analyze since the contact classes)
+CLASS_COLUMNS = ["f_s", "f_d", "f_t", "q_s_over_p", "q_d_over_p", "q_t_over_p", "a_prime_s", "a_prime_d",
+                 "a_prime_t", "k_s_strong", "k_d_strong", "k_t_strong", "k_s_weak", "k_d_weak", "k_t_weak"]
+# the ratio rows (sample "A/B"): which value of each sample they divide
+RATIO_OF = {"a_ratio": "a", "q_ratio": "q_over_p"}
 DEFAULT_CRITICAL_FRACTION = 0.75
 DEFAULT_WINDOW = 0.02  # as fig06's rule
 
@@ -98,6 +103,35 @@ ROWS = [
     ("k_s_start", "k_s at the start of shear (first snapshot)", {"S1": 0.75}, "abs", "start"),
     ("k_d_start", "k_d at the start of shear (first snapshot)", {"S1": 0.14}, "abs", "start"),
     ("k_t_start", "k_t at the start of shear (first snapshot)", {"S1": 0.11}, "abs", "start"),
+    # §7, Fig. 17: "f_s ... is nearly two times larger than f_t and 2.3 times larger than f_d in the critical
+    # state. We have f_s ~ f_d + f_t", "the low level of the mean force (f_t < 0.3)"
+    ("f_s_over_f_t", "f_s/f_t, critical state", {"S1": 2.0}, "abs", "critical"),
+    ("f_s_over_f_d", "f_s/f_d, critical state", {"S1": 2.3}, "abs", "critical"),
+    ("f_s_over_f_dt", "f_s/(f_d + f_t), critical state", {"S1": 1.0}, "abs", "critical"),
+    ("f_t", "f_t, relative mean force of triple contacts, critical state (paper: below 0.3)", {"S1": 0.3}, "abs",
+     "critical"),
+    # §7, Fig. 16: "the double and triple contacts support together the largest portion of the overall shear
+    # stress, i.e. q_d + q_t > q_s" (an inequality: paper 1 is its bound)
+    ("q_dt_over_q_s", "(q_d + q_t)/q_s, critical state (paper: above 1)", {"S1": 1.0}, "abs", "critical"),
+    # §7, Fig. 18: "a'_d and a'_t increase with shear strain and tend to the limit value ~ 0.04. As to a'_s, we
+    # observe an initial increase followed by rapid decrease and change of sign at eps_q ~ 0.2"
+    ("a_prime_d", "a'_d, signed fabric anisotropy of double contacts, critical state", {"S1": 0.04}, "abs",
+     "critical"),
+    ("a_prime_t", "a'_t, signed fabric anisotropy of triple contacts, critical state", {"S1": 0.04}, "abs",
+     "critical"),
+    ("a_prime_s_sign_change", "eps_q where a'_s turns negative", {"S1": 0.2}, "abs", "sign"),
+    # §7, Fig. 21: "the proportion of weak simple contacts is quite high (~ 0.55). The proportions k_d^W et
+    # k_d^S of weak and strong double contacts are identical (~ 0.07) ... (k_t^S ~ 2 k_t^W)"
+    ("k_s_weak", "k_s^W, weak simple contacts, critical state", {"S1": 0.55}, "abs", "critical"),
+    ("k_d_weak", "k_d^W, weak double contacts, critical state", {"S1": 0.07}, "abs", "critical"),
+    ("k_d_strong", "k_d^S, strong double contacts, critical state", {"S1": 0.07}, "abs", "critical"),
+    ("k_t_strong_over_weak", "k_t^S/k_t^W, critical state", {"S1": 2.0}, "abs", "critical"),
+    # §3, Fig. 4: "The critical-state strength in the case of polyhedra (~0.46) is twice as high as that of
+    # spheres (~0.23)"
+    ("q_ratio", "q/p(S1)/q/p(S2) at the critical state", {"S1/S2": 2.0}, "abs", "critical"),
+    # the stress peak of Fig. 4 (the paper states no number for it)
+    ("q_over_p_peak", "q/p at the stress peak (paper: no number, see its Fig. 4)", {"S1": None, "S2": None},
+     "abs", "peak"),
     # §2: "The initial value of the solid fraction is rho ~ 0.6 in both samples" (after isotropic compression)
     ("solid_fraction", "solid fraction after isotropic compression", {"S1": 0.6, "S2": 0.6}, "abs", "prepared"),
     # §2: "The initial configuration is defined by H0 ~ 30 D_M for S1 and for S2 with D_M the mean diameter"
@@ -179,6 +213,21 @@ def running_mean(x, y, window):
     return np.array([np.nanmean(y[np.abs(x - centre) <= reach]) for centre in x])
 
 
+def ratio(top, bottom):
+    return top / bottom if bottom else None
+
+
+def sign_change(epsq, values):
+    """The eps_q where `values` first goes from positive to negative (linear between the
+    two snapshots around it), None when it never does."""
+    order = np.argsort(epsq)
+    epsq, values = epsq[order], values[order]
+    for k in range(1, len(values)):
+        if values[k - 1] > 0 and values[k] <= 0:
+            return float(epsq[k - 1] + (epsq[k] - epsq[k - 1]) * values[k - 1] / (values[k - 1] - values[k]))
+    return None
+
+
 def measure_sample(series, snapshots, connectivity, report, critical_fraction, window):
     """Every `ours` value of one sample, and the facts its notes need."""
     epsq = series["epsq"].to_numpy()
@@ -215,6 +264,19 @@ def measure_sample(series, snapshots, connectivity, report, critical_fraction, w
     first = snapshots.iloc[0]
     for name in ("k_s", "k_d", "k_t"):
         values[f"{name}_start"] = float(first[name])
+    values["q_over_p_peak"] = float(smooth[peak])
+    if all(column in snapshots.columns for column in CLASS_COLUMNS):
+        late_mean = {name: float(in_window[name].mean()) for name in CLASS_COLUMNS}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            values["f_s_over_f_t"] = ratio(late_mean["f_s"], late_mean["f_t"])
+            values["f_s_over_f_d"] = ratio(late_mean["f_s"], late_mean["f_d"])
+            values["f_s_over_f_dt"] = ratio(late_mean["f_s"], late_mean["f_d"] + late_mean["f_t"])
+            values["q_dt_over_q_s"] = ratio(late_mean["q_d_over_p"] + late_mean["q_t_over_p"], late_mean["q_s_over_p"])
+            values["k_t_strong_over_weak"] = ratio(late_mean["k_t_strong"], late_mean["k_t_weak"])
+        for name in ("f_t", "a_prime_d", "a_prime_t", "k_s_weak", "k_d_weak", "k_d_strong"):
+            values[name] = late_mean[name]
+        values["a_prime_s_sign_change"] = sign_change(snapshots["epsq"].to_numpy(float),
+                                                      snapshots["a_prime_s"].to_numpy(float))
 
     chosen = connectivity[connectivity["snapshot"].isin(in_window["snapshot"])]
     if chosen.empty:
@@ -244,7 +306,7 @@ def measure_sample(series, snapshots, connectivity, report, critical_fraction, w
 # ---------------------------------------------------------------------------- the table
 
 def deviation(ours, paper, mode):
-    if ours is None:
+    if ours is None or paper is None:
         return None
     if mode == "rel":
         return (ours - paper) / abs(paper)
@@ -254,7 +316,7 @@ def deviation(ours, paper, mode):
 def sample_notes(sample, kind, facts, shapes):
     """The reasons, for one row of a sample that ran, in the order they matter."""
     notes = []
-    if kind in ("critical", "peak", "slope", "start") and facts["max_epsq"] < PAPER_CRITICAL_EPSQ:
+    if kind in ("critical", "peak", "slope", "start", "sign") and facts["max_epsq"] < PAPER_CRITICAL_EPSQ:
         notes.append(f"short test: eps_q reached {facts['max_epsq']:.3g}, "
                      f"paper's critical state is at eps_q ~ {PAPER_CRITICAL_EPSQ:g}")
     if kind == "peak" and facts["peak_at_end"]:
@@ -292,7 +354,8 @@ def build_rows(measured, shapes):
                 if absent:
                     notes += [MISSING.get(name, f"{name} not run") for name in absent]
                 else:
-                    top, bottom = measured[numerator][0]["a"], measured[denominator][0]["a"]
+                    base = RATIO_OF[key]
+                    top, bottom = measured[numerator][0][base], measured[denominator][0][base]
                     ours = top / bottom if top is not None and bottom else None
                     for name in (numerator, denominator):
                         notes += [note for note in sample_notes(name, kind, measured[name][1], shapes)
@@ -302,8 +365,14 @@ def build_rows(measured, shapes):
             else:
                 values, facts = measured[sample]
                 ours = values.get(key)
-                if ours is None:
+                if ours is None and key == "a_prime_s_sign_change" and key in values:
+                    notes.append("a'_s does not turn negative within the test")
+                elif ours is None and key not in values:
+                    notes.append("our snapshot table lacks the contact-class columns")
+                elif ours is None:
                     notes.append("cannot compute from our tables (too few points)")
+                if paper is None:
+                    notes.append("the paper states no number")
                 notes += sample_notes(sample, kind, facts, shapes)
             rows.append(dict(quantity=quantity, sample=sample, paper=paper, ours=ours,
                              deviation=deviation(ours, paper, mode), mode=mode, note="; ".join(notes)))
@@ -378,7 +447,9 @@ def main(argv=None):
     measured, provenance = {}, {"program": "workflow/scripts/reproduction_table.py", "study": args.study}
     for name, series_path, snapshots_path, connectivity_path, compress_path in args.sample:
         series = read_numeric(series_path, SERIES, "series")
-        snapshots = read_numeric(snapshots_path, SNAPSHOTS, "snapshots")
+        present = read_table(snapshots_path, SNAPSHOTS, "snapshots").columns
+        optional = [column for column in CLASS_COLUMNS if column in present]
+        snapshots = read_numeric(snapshots_path, SNAPSHOTS + optional, "snapshots")
         connectivity = read_numeric(connectivity_path, CONNECTIVITY, "connectivity")
         report = read_report(compress_path)
         measured[name] = measure_sample(series, snapshots, connectivity, report, args.critical_fraction,
@@ -407,6 +478,8 @@ def main(argv=None):
         "(the paper writes sin psi = eps_p/eps_q), at the peak of q/p smoothed over the same window",
         "k: least-squares slope of phi against psi over the whole test (both from fig06)",
         "anisotropies: the fabric-tensor estimates (paper appendix), columns a, a_l, a_n, a_t",
+        "contact classes (S1): ratios such as f_s/f_t are of the critical-state means; the eps_q where a'_s "
+        "turns negative is interpolated linearly between the two snapshots around the first change of sign",
         "deviation: ours - paper, in the quantity's units; relative, (ours - paper)/|paper|, shown in %, "
         "where the note says so"]
     write_text(args.csv, to_csv(rows, provenance))

@@ -42,11 +42,11 @@ TEST(ContactClasses, ProportionsAndRelativeForcesOfAHandBuiltSet) {
 
 TEST(ContactClasses, SignedAnisotropyIsNegativeAcrossTheMajorDirection) {
   const ClassStatistics stats = class_statistics(hand_built_classes());
-  // each class is a single direction: (5/2)(λmax − λmin)/tr = 5/2
-  for (int i = 0; i < kClassCount; ++i) EXPECT_NEAR(stats.fabric_anisotropy[i], 2.5, 1e-12);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kT], 2.5, 1e-12);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kS], -2.5, 1e-12);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kD], -2.5, 1e-12);
+  // each class is a single direction, F_i = k_i n n^T: (5/2)(λmax − λmin)/tr F = (5/2) k_i
+  for (int i = 0; i < kClassCount; ++i) EXPECT_NEAR(stats.fabric_anisotropy[i], 2.5 * stats.proportion[i], 1e-12);
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kT], 2.5 * 4 / 7, 1e-12);
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kS], -2.5 * 2 / 7, 1e-12);
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kD], -2.5 * 1 / 7, 1e-12);
 }
 
 TEST(ContactClasses, PartialFabricsAddUpToTheFabric) {
@@ -64,9 +64,10 @@ TEST(ContactClasses, ClassesDrawnApartRecoverTheirSignedAnisotropies) {
   for (std::size_t c = 0; c < others.size(); ++c)
     set.add(others.particle_i[c], others.particle_j[c], others.branch_of(c), others.force_of(c), others.points[c]);
   const ClassStatistics stats = class_statistics(set);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kS], -0.2, 0.02);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kD], 0.5, 0.02);
-  EXPECT_NEAR(stats.signed_fabric_anisotropy[kT], 0.5, 0.02);
+  // a class's share of F carries its own anisotropy times its proportion
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kS], -0.2 * stats.proportion[kS], 0.01);
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kD], 0.5 * stats.proportion[kD], 0.01);
+  EXPECT_NEAR(stats.signed_fabric_anisotropy[kT], 0.5 * stats.proportion[kT], 0.01);
 }
 
 TEST(ContactClasses, SumsOverClassesAreConsistent) {

@@ -236,5 +236,30 @@ TEST(Walls, VelocityDrivenWallPushesASphere) {
   EXPECT_GE(gap, -(1 - options.theta) * options.time_step * speed * (1 + 1e-9));
 }
 
+// A stress-driven wall pushed towards a distant sphere speeds up until the cap, then
+// moves at it; its impact overlaps by (1 - theta) h v_cap at most.
+TEST(Walls, StressDrivenWallKeepsToItsSpeedLimit) {
+  Scene scene;
+  const int material = add_material(scene);
+  const int sphere = add_sphere(scene, Vec3(0.2, 0.05, 0.05), radius, density, material);
+  const int wall = add_box_walls(scene, Vec3::Zero(), Vec3(0.3, 0.1, 0.1), 1.0, material)[0];  // x-
+  set_drive(scene, wall, Drive::stress, 1e5);  // 1e5 Pa on 0.01 m^2: 1000 m/s^2 on 1 kg
+  StepOptions options;
+  options.time_step = 1e-4;
+  options.wall_speed_limit = 0.5;
+  MoreauJean stepper(scene, options);
+  const auto w = static_cast<std::size_t>(wall);
+  const auto s = static_cast<std::size_t>(sphere);
+  double fastest = 0, worst_overlap = 0;
+  for (int step = 0; step < 8000; ++step) {
+    ASSERT_TRUE(stepper.step().converged);
+    fastest = std::max(fastest, scene.state.velocity[w].x());
+    worst_overlap = std::max(worst_overlap, scene.state.position[w].x() + radius - scene.state.position[s].x());
+  }
+  EXPECT_LE(fastest, options.wall_speed_limit);
+  EXPECT_GT(scene.state.position[w].x(), 0.2 - radius - 1e-3);  // it did reach the sphere
+  EXPECT_LE(worst_overlap, (1 - options.theta) * options.time_step * options.wall_speed_limit * (1 + 1e-9));
+}
+
 }  // namespace
 }  // namespace polyshear

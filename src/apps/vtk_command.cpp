@@ -1,0 +1,199 @@
+// polyshear export-vtk: every snapshot of a shear file as ParaView files.
+//
+//   DIR/particles_NNN.vtp  polyhedra as their triangular faces (world coordinates,
+//                          cell array `particle`), spheres as vertex cells at their
+//                          centres with point arrays `radius`, `diameter`, `particle`
+//   DIR/forces_NNN.vtp     one line per force-bearing particle pair between the two
+//                          centres (points = every particle centre, point array
+//                          `particle`); cell arrays `fn` (radial force f·ℓ/|ℓ| of the
+//                          pair's summed points, N), `ft` (|f − f_n n|, N), `class`
+//                          (1 simple, 2 double, 3 triple), `points` (contact points
+//                          of the pair), `i`, `j`, `strong` (1 where f_n > ⟨f_n⟩)
+//   DIR/box_NNN.vtp        the 12 edges of the box of walls
+//   DIR/particles.pvd, forces.pvd, box.pvd   the time-series indexes (timestep = the
+//                          snapshot's vertical strain ΔH/H0, or its time with --time)
+// Pairs are grouped as `polyshear analyze` groups them: the points of a pair are
+// adjacent, forces summed; pairs without a normal impulse are left out; wall contacts
+// are not drawn. Every file is written atomically.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "analyze/vtk.hpp"
+#include "apps/commands.hpp"
+#include "io/shear_file.hpp"
+#include "protocol/measure.hpp"
+
+namespace polyshear::apps {
+namespace {
+
+namespace vtk = analyze::vtk;
+
+struct VtkOptions {
+  std::string input;
+  std::string directory;
+  bool time_axis = false;
+  std::vector<int> only;  // snapshot indices; empty: all
+};
+
+vtk::PolyData particles_of(const Packing& packing) {
+  const auto& model = packing.scene.model;
+  const auto& state = packing.scene.state;
+  vtk::PolyData data;
+  std::vector<double> radius, diameter, particle_of_point, face_particle;
+  for (int b = 0; b < packing.particles; ++b) {
+    const auto k = std::size_t(b);
+    if (model.shape[k] == ShapeKind::polyhedron) {
+      const int h = model.hull[k];
+      if (h < 0 || std::size_t(h) >= model.hulls.size())
+        throw std::runtime_error("particle " + std::to_string(b) + " is a polyhedron without a hull");
+      const auto& hull = model.hulls[std::size_t(h)];
+      const int first = int(data.points.size());
+      const Mat3 rotation = state.orientation[k].toRotationMatrix();
+      for (const Vec3& v : hull.vertices) {
+        data.points.push_back(rotation * v + state.position[k]);
+        radius.push_back(model.radius[k]);
+        diameter.push_back(2 * model.radius[k]);
+        particle_of_point.push_back(b);
+      }
+      for (const auto& face : hull.faces) {
+        data.polygons.push_back({first + face[0], first + face[1], first + face[2]});
+        face_particle.push_back(b);
+      }
+    } else {
+      data.vertices.push_back(int(data.points.size()));
+      data.points.push_back(state.position[k]);
+      radius.push_back(model.radius[k]);
+      diameter.push_back(2 * model.radius[k]);
+      particle_of_point.push_back(b);
+    }
+  }
+  // cell order: vertices (spheres), then polygons (faces)
+  std::vector<double> cell_particle;
+  for (const int v : data.vertices) cell_particle.push_back(particle_of_point[std::size_t(v)]);
+  cell_particle.insert(cell_particle.end(), face_particle.begin(), face_particle.end());
+  data.point_data = {{"radius", 1, radius, false}, {"diameter", 1, diameter, false},
+                     {"particle", 1, particle_of_point, true}};
+  data.cell_data = {{"particle", 1, cell_particle, true}};
+  return data;
+}
+
+vtk::PolyData forces_of(const Snapshot& snapshot) {
+  const auto& contacts = snapshot.contacts;
+  const auto& position = snapshot.packing.scene.state.position;
+  const int particles = snapshot.packing.particles;
+  vtk::PolyData data;
+  std::vector<double> ids;
+  for (int b = 0; b < particles; ++b) {
+    data.points.push_back(position[std::size_t(b)]);
+    ids.push_back(b);
+  }
+  std::vector<double> fn, ft, type, points, first_body, second_body;
+  std::size_t first = 0;
+  while (first < contacts.gap.size()) {
+    std::size_t end = first + 1;
+    while (end < contacts.gap.size() && contacts.body_a[end] == contacts.body_a[first] &&
+           contacts.body_b[end] == contacts.body_b[first])
+      ++end;
+    const int a = contacts.body_a[first], b = contacts.body_b[first];
+    Vec3 force = Vec3::Zero();
+    double normal_impulse = 0;
+    for (std::size_t k = first; k < end; ++k) {
+      force += contacts.force[k];
+      normal_impulse += contacts.impulse[k][0];
+    }
+    if (a >= 0 && b >= 0 && normal_impulse > 0) {
+      const Vec3 branch = position[std::size_t(b)] - position[std::size_t(a)];
+      const Vec3 n = branch.normalized();
+      const double normal = force.dot(n);
+      data.lines.push_back({a, b});
+      fn.push_back(normal);
+      ft.push_back((force - normal * n).norm());
+      type.push_back(contacts.type.empty() ? 1 : contacts.type[first]);
+      points.push_back(double(end - first));
+      first_body.push_back(a);
+      second_body.push_back(b);
+    }
+    first = end;
+  }
+  double mean = 0;
+  for (const double f : fn) mean += f;
+  mean = fn.empty() ? 0 : mean / double(fn.size());
+  std::vector<double> strong;
+  for (const double f : fn) strong.push_back(f > mean ? 1 : 0);
+  data.point_data = {{"particle", 1, ids, true}};
+  data.cell_data = {{"fn", 1, fn, false},       {"ft", 1, ft, false},         {"class", 1, type, true},
+                    {"points", 1, points, true}, {"i", 1, first_body, true},   {"j", 1, second_body, true},
+                    {"strong", 1, strong, true}};
+  return data;
+}
+
+vtk::PolyData box_of_walls(const Packing& packing) {
+  const Box box = box_of(packing);
+  vtk::PolyData data;
+  for (int corner = 0; corner < 8; ++corner)
+    data.points.emplace_back(corner & 1 ? box.hi.x() : box.lo.x(), corner & 2 ? box.hi.y() : box.lo.y(),
+                             corner & 4 ? box.hi.z() : box.lo.z());
+  for (int corner = 0; corner < 8; ++corner)
+    for (const int bit : {1, 2, 4})
+      if (!(corner & bit)) data.lines.push_back({corner, corner | bit});
+  return data;
+}
+
+std::string numbered(const char* stem, std::size_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%03zu.vtp", stem, index);
+  return name;
+}
+
+void run_vtk(const VtkOptions& options) {
+  const auto shear = read_shear(options.input);
+  const auto& snapshots = shear.record.snapshots;
+  if (snapshots.empty()) throw std::runtime_error(options.input + ": holds no snapshot to export");
+  std::vector<std::size_t> chosen;
+  for (const int k : options.only) {
+    const long index = k < 0 ? long(snapshots.size()) + k : k;
+    if (index < 0 || index >= long(snapshots.size()))
+      throw std::runtime_error(options.input + ": no snapshot " + std::to_string(k) + " (the file holds " +
+                               std::to_string(snapshots.size()) + ")");
+    chosen.push_back(std::size_t(index));
+  }
+  if (options.only.empty())
+    for (std::size_t k = 0; k < snapshots.size(); ++k) chosen.push_back(k);
+  const std::filesystem::path directory(options.directory);
+  std::filesystem::create_directories(directory);
+  std::vector<vtk::CollectionEntry> particles, forces, box;
+  for (const std::size_t k : chosen) {
+    const Snapshot& snapshot = snapshots[k];
+    const double time = options.time_axis ? snapshot.time : snapshot.vertical_strain;
+    h5::write_text_atomically(directory / numbered("particles", k), vtk::polydata_xml(particles_of(snapshot.packing)));
+    h5::write_text_atomically(directory / numbered("forces", k), vtk::polydata_xml(forces_of(snapshot)));
+    h5::write_text_atomically(directory / numbered("box", k), vtk::polydata_xml(box_of_walls(snapshot.packing)));
+    particles.push_back({time, numbered("particles", k), 0});
+    forces.push_back({time, numbered("forces", k), 0});
+    box.push_back({time, numbered("box", k), 0});
+  }
+  h5::write_text_atomically(directory / "particles.pvd", vtk::collection_xml(particles));
+  h5::write_text_atomically(directory / "forces.pvd", vtk::collection_xml(forces));
+  h5::write_text_atomically(directory / "box.pvd", vtk::collection_xml(box));
+  spdlog::info("exported {} snapshots of {} to {} (particles.pvd, forces.pvd, box.pvd)", chosen.size(),
+               options.input, options.directory);
+}
+
+}  // namespace
+
+void add_vtk_command(CLI::App& app) {
+  auto options = std::make_shared<VtkOptions>();
+  auto* command = app.add_subcommand("export-vtk", "every snapshot of a shear file as ParaView files (.vtp + .pvd): "
+                                                   "particles, force chains by class, the box");
+  command->add_option("input", options->input, "shear file (HDF5)")->required()->check(CLI::ExistingFile);
+  command->add_option("--out", options->directory, "output directory")->required();
+  command->add_option("--snapshot", options->only, "snapshot indices to export (negative from the end); default all");
+  command->add_flag("--time", options->time_axis,
+                    "index the .pvd by simulated time (s) instead of the vertical strain dH/H0");
+  command->callback([options] { run_vtk(*options); });
+}
+
+}  // namespace polyshear::apps
