@@ -403,6 +403,20 @@ int sort_points(P2* pts, int n) {
   return m;
 }
 
+// Orders a contact's points by feature id (points, gaps, ids together).
+void sort_contact_points(HullContact& contact) {
+  std::array<int, max_hull_points> order;
+  for (int k = 0; k < contact.count; ++k) order[k] = k;
+  std::sort(order.begin(), order.begin() + contact.count,
+            [&](int left, int right) { return contact.features[left] < contact.features[right]; });
+  const HullContact unsorted = contact;
+  for (int k = 0; k < contact.count; ++k) {
+    contact.points[k] = unsorted.points[order[k]];
+    contact.gaps[k] = unsorted.gaps[order[k]];
+    contact.features[k] = unsorted.features[order[k]];
+  }
+}
+
 // --- the zone between two features ----------------------------------------------------
 
 // Intersects a's feature polygon p (ids: a's vertex indices) with b's q (b's vertex
@@ -780,6 +794,48 @@ bool hull_hull_contact(const ContactHull& a, const Pose& pose_a, const ContactHu
     out.features[k] = zone[k].id;
   }
   out.count = count;
+
+  // As on a plane (add_approaching_vertices), the features alone leave the rest of
+  // each body unguarded while the pair turns: every other vertex of b within the
+  // alert distance of a's support plane whose line along n pierces a becomes a point
+  // against a's surface there, and a's vertices likewise against b. Exact gaps; they
+  // carry no force until they touch; the class stays the features'.
+  auto pierce = [&](const Vec3& lateral, bool upper_of_a, double& height) {
+    // the line lateral + t n against the half-spaces of one body (Cyrus-Beck)
+    double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
+    const int faces = upper_of_a ? fa_count : fb_count;
+    for (int f = 0; f < faces; ++f) {
+      const Vec3& normal = upper_of_a ? a.face_normals[f] : s.nb[f];
+      const double offset = upper_of_a ? a.face_offsets[f] : s.db[f];
+      const double c = normal.dot(n), room = offset - normal.dot(lateral);
+      if (c > 1e-12) high = std::min(high, room / c);
+      else if (c < -1e-12) low = std::max(low, room / c);
+      else if (room < 0) return false;
+    }
+    if (low > high) return false;
+    height = upper_of_a ? high : low;
+    return true;
+  };
+  auto add_point = [&](const Vec3& lateral, double h_a, double h_b, int id) {
+    if (out.count >= max_hull_points) return;
+    out.points[out.count] = rotation * (lateral + 0.5 * (h_a + h_b) * n) + pose_a.position;
+    out.gaps[out.count] = h_b - h_a;
+    out.features[out.count] = id;
+    ++out.count;
+  };
+  for (int j = 0; j < vb_count; ++j) {
+    const double h_b = n.dot(s.vb[j]);
+    if (h_b <= bottom_b + tol_b || h_b > top_a + alert_distance) continue;
+    const Vec3 lateral = s.vb[j] - h_b * n;
+    if (double h_a = 0; pierce(lateral, true, h_a) && h_b - h_a <= alert_distance) add_point(lateral, h_a, h_b, vertex_b_id(j));
+  }
+  for (int i = 0; i < va_count; ++i) {
+    const double h_a = n.dot(a.vertices[i]);
+    if (h_a >= top_a - tol_a || h_a < bottom_b - alert_distance) continue;
+    const Vec3 lateral = a.vertices[i] - h_a * n;
+    if (double h_b = 0; pierce(lateral, false, h_b) && h_b - h_a <= alert_distance) add_point(lateral, h_a, h_b, vertex_a_id(i));
+  }
+  if (out.count > count) sort_contact_points(out);
   out.normal = rotation * n;
   out.separation = best;
   return true;
@@ -787,6 +843,30 @@ bool hull_hull_contact(const ContactHull& a, const Pose& pose_a, const ContactHu
 
 // Plane in the hull's frame: n_h = R^T n, c = n_h.R^T(p - x); vertex heights
 // h_k = n_h.v_k - c, exact. The feature: vertices within the tolerance of the lowest.
+// The feature alone does not guard the rest of the hull: a grain turning on its
+// lowest vertex brings the next one down within the step, unseen, and it sinks by up
+// to the step's rotation times its lever (the S1 compaction drove grains 0.05 d into
+// the walls, feature after feature). Every other vertex within the alert distance of
+// the plane therefore becomes a point too, with its exact gap, lowest first while
+// there is room; it carries no force until it touches, and the pair's class stays
+// that of its feature.
+int add_approaching_vertices(const ContactHull& hull, const Vec3& n, double plane_offset, double feature_top,
+                             double alert_distance, const Vec3& t1, const Vec3& t2, P2* zone, int count) {
+  std::array<std::pair<double, int>, kMaxFeature> approaching;
+  int m = 0;
+  const int vertex_count = static_cast<int>(hull.vertices.size());
+  for (int k = 0; k < vertex_count && m < kMaxFeature; ++k) {
+    const double height = n.dot(hull.vertices[k]);
+    if (height > feature_top && height - plane_offset <= alert_distance) approaching[m++] = {height, k};
+  }
+  std::sort(approaching.begin(), approaching.begin() + m);
+  for (int i = 0; i < m && count < max_hull_points; ++i) {
+    const Vec3& vertex = hull.vertices[approaching[i].second];
+    zone[count++] = {t1.dot(vertex), t2.dot(vertex), vertex_a_id(approaching[i].second)};
+  }
+  return count;
+}
+
 bool hull_plane_contact(const ContactHull& hull, const Pose& pose, const Vec3& plane_point, const Vec3& plane_normal,
                         double alert_distance, const PolyhedronContactOptions& options, HullContact& out) {
   out.count = 0;
@@ -819,6 +899,7 @@ bool hull_plane_contact(const ContactHull& hull, const Pose& pose, const Vec3& p
     count = np;
     out.type = np == 2 ? ContactType::line : ContactType::simple;
   }
+  count = add_approaching_vertices(hull, n, c, lowest + tol, alert_distance, t1, t2, zone.data(), count);
   count = sort_points(zone.data(), count);
   const int fcount = static_cast<int>(hull.face_normals.size());
   for (int k = 0; k < count; ++k) {

@@ -62,6 +62,13 @@ MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
   inverse_inertia_.assign(bodies, Mat3::Zero());
   start_velocity_.resize(bodies);
   start_angular_velocity_.resize(bodies);
+  // each plane's opposite: the plane whose normal is the reverse of its own
+  opposite_wall_.assign(bodies, -1);
+  for (std::size_t wall = 0; wall < bodies; ++wall)
+    for (std::size_t other = 0; other < bodies && scene.model.shape[wall] == ShapeKind::plane; ++other)
+      if (other != wall && scene.model.shape[other] == ShapeKind::plane &&
+          scene.model.normal[wall].dot(scene.model.normal[other]) < -1 + 1e-9)
+        opposite_wall_[wall] = static_cast<int>(other);
 }
 
 StepReport MoreauJean::step() {
@@ -189,8 +196,7 @@ void MoreauJean::prepare_bodies() {
         const Vec3& normal = model.normal[b];
         const double push = loading.drive_value[b] * wall_area(scene_, state.position, body);
         inverse_mass_[b] = normal * normal.transpose() / model.mass[b];
-        const double speed = normal.dot(state.velocity[b]) + h * push / model.mass[b];
-        state.velocity[b] = std::min(speed, options_.wall_speed_limit) * normal;
+        state.velocity[b] = (normal.dot(state.velocity[b]) + h * push / model.mass[b]) * normal;
         break;
       }
       case Drive::velocity:
@@ -200,6 +206,41 @@ void MoreauJean::prepare_bodies() {
         state.velocity[b].setZero();
         break;
     }
+  }
+  limit_wall_speeds();
+}
+
+// The speed limit on stress-driven walls. Two opposite walls are limited together:
+// their closing speed s_a + s_b (each inward along its own normal) to twice the
+// limit, the excess taken from each in inverse proportion to its mass,
+//   ds_a = excess m_b / (m_a + m_b),  ds_b = excess m_a / (m_a + m_b),
+// so that the pair's momentum, m_a s_a n_a + m_b s_b n_b with n_b = -n_a, is kept:
+// limiting each wall alone would take momentum from the box whenever one wall is
+// pushed back while the other closes, and the whole packing would drift with its
+// walls, never coming to rest. A wall without a stress-driven opposite is limited
+// alone. Contacts only push walls outwards, so the limit holds after the solve too.
+void MoreauJean::limit_wall_speeds() {
+  const double limit = options_.wall_speed_limit;
+  if (!std::isfinite(limit)) return;
+  const BodyModel& model = scene_.model;
+  const BodyLoading& loading = scene_.loading;
+  std::vector<Vec3>& velocity = scene_.state.velocity;
+  for (std::size_t wall = 0; wall < opposite_wall_.size(); ++wall) {
+    if (loading.drive[wall] != Drive::stress) continue;
+    const Vec3& normal = model.normal[wall];
+    const int opposite = opposite_wall_[wall];
+    const auto o = static_cast<std::size_t>(opposite);
+    if (opposite < 0 || loading.drive[o] != Drive::stress) {
+      velocity[wall] = std::min(normal.dot(velocity[wall]), limit) * normal;
+      continue;
+    }
+    if (opposite < static_cast<int>(wall)) continue;  // the pair was limited from its first wall
+    const double speed = normal.dot(velocity[wall]), opposite_speed = model.normal[o].dot(velocity[o]);
+    const double excess = speed + opposite_speed - 2 * limit;
+    if (excess <= 0) continue;
+    const double total_mass = model.mass[wall] + model.mass[o];
+    velocity[wall] = (speed - excess * model.mass[o] / total_mass) * normal;
+    velocity[o] = (opposite_speed - excess * model.mass[wall] / total_mass) * model.normal[o];
   }
 }
 

@@ -7,8 +7,7 @@
 //   1. predicted configuration  q_m = q^n + (1 - theta) h v^n   (rotations by the exponential map)
 //   2. free velocities  v_free = v^n + h M^-1 (f_ext - omega x I omega), forces taken at q_m
 //      (a stress-driven wall gets f = sigma * area(q_m) along its normal, its inward
-//      free speed capped at wall_speed_limit; contacts only push it back, so the cap
-//      holds after the solve too)
+//      free speed limited by wall_speed_limit, see limit_wall_speeds)
 //   3. contact detection at q_m: gaps g_m, frames, lever arms, for every point with
 //      g_m <= max(alert distance, 4 h s_max), s_max the largest body surface speed
 //      (start or free, |v| + |omega| R): no contact can close within the step unseen
@@ -59,7 +58,8 @@ struct StepOptions {
   double alert_distance = -1;
   double margin = -1;
   PolyhedronContactOptions polyhedra;  // points per face contact, feature tolerance
-  // Largest inward speed of a stress-driven wall (m/s). A wall driven across a loose
+  // Largest inward speed of a stress-driven wall (m/s; two opposite ones: half their
+  // closing speed, see limit_wall_speeds). A wall driven across a loose
   // packing accelerates without bound, and each impact at speed u overlaps by
   // (1 - theta) h u: the cap bounds the overlap a compaction leaves behind.
   double wall_speed_limit = INFINITY;
@@ -140,6 +140,7 @@ class MoreauJean {
   void detect(double alert_distance);
   void carry_pair_memory();
   void prepare_bodies();
+  void limit_wall_speeds();
   void prepare_rows();
   void warm_start();
   StepReport solve();
@@ -159,6 +160,7 @@ class MoreauJean {
   double alert_distance_;
 
   // per body [bodies]
+  std::vector<int> opposite_wall_;     // planes: the plane facing it (reverse normal), else -1
   std::vector<Mat3> inverse_mass_;     // linear: I/m free, n n^T/m stress wall, 0 otherwise
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
   std::vector<Vec3> start_velocity_;

@@ -248,8 +248,9 @@ properties:
         maximum: 1000
         default: 0.25
         description: >-
-          largest inward speed of a stress-driven wall in m/s; each impact overlaps by (1 - theta) dt
-          speed, so 0.25 keeps it under 1e-3 of the smallest grain at the default dt
+          largest inward speed of a stress-driven wall in m/s (two opposite walls: half their closing
+          speed, so that the box keeps its momentum); each impact overlaps by (1 - theta) dt speed, so
+          0.25 keeps it under 1e-3 of the smallest grain at the default dt
       face_points:
         type: integer
         minimum: 0

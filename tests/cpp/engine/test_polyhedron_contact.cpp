@@ -138,7 +138,8 @@ TEST(PolyhedronContact, MatchesCgalMinkowskiDifference) {
     const Pose pose_b{(0.5 * (lo + hi) + jitter(rng) * d) * u, qb};
     SeparatingAxisCache cache;
     HullContact c;
-    ASSERT_TRUE(hull_hull_contact(a, pose_a, b, pose_b, 0.02 * d, options, cache, c));
+    const double alert = 0.02 * d;
+    ASSERT_TRUE(hull_hull_contact(a, pose_a, b, pose_b, alert, options, cache, c));
     ASSERT_GE(c.count, 1);
     ++types[static_cast<int>(c.type)];
     const std::vector<Vec3> wa = world_vertices(a, pose_a), wb = world_vertices(b, pose_b);
@@ -169,8 +170,12 @@ TEST(PolyhedronContact, MatchesCgalMinkowskiDifference) {
     expect_ascending(c);
     for (int k = 0; k < c.count; ++k) {
       const double offset = std::abs(c.normal.dot(c.points[k]) - 0.5 * (top_a + bottom_b));
-      max_plane_offset = std::max(max_plane_offset, offset);
-      EXPECT_LE(offset, 0.5 * band + 1e-12 * d);
+      // a point off the features' band is a guard: a vertex within the alert distance
+      if (offset > 0.5 * band + 1e-12 * d) {
+        EXPECT_LE(c.gaps[k], alert + 1e-12 * d);
+      } else {
+        max_plane_offset = std::max(max_plane_offset, offset);
+      }
       EXPECT_GE(c.gaps[k], c.separation - 1e-12 * d);
       if (c.features[k] == fallback_id) {
         // Separated pair whose features' shadows miss each other: one point between
