@@ -115,7 +115,6 @@ int main(int argc, char** argv) {
   Scene scene = confined_packing(particles, polyhedra, walls);
   StepOptions options;
   options.wall_speed_limit = 1.0;  // impacts overlap by 1e-4 m at most
-  if (std::getenv("THETA")) options.theta = std::atof(std::getenv("THETA"));
   MoreauJean stepper(scene, options);
 
   const auto settle_start = std::chrono::steady_clock::now();

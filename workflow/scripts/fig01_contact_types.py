@@ -20,7 +20,8 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 from scipy.spatial import ConvexHull  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, open_polyshear_h5, provenance_of_h5, read_table, run, save_figure  # noqa: E402
+from outputs import (figure_arguments, open_polyshear_h5, provenance_of_h5, read_table, run, save_figure,  # noqa: E402
+                     snapshot_index)
 
 VERTICES = ["particle", "x", "y", "z"]
 CLASS_NAME = {1: "simple", 2: "double", 3: "triple"}
@@ -30,13 +31,7 @@ FACE = ("#d9a066", "#8fb3d9")
 def read_contacts(path, snapshot=-1):
     """The contact points of one snapshot: body_a, body_b, type, point, normal, force."""
     with open_polyshear_h5(path, "shear") as handle:
-        group = handle.get("snapshots")
-        count = int(group.attrs.get("count", 0)) if group is not None else 0
-        if count == 0:
-            raise SystemExit(f"error: {path}: the file holds no snapshot")
-        index = snapshot if snapshot >= 0 else count + snapshot
-        if not 0 <= index < count:
-            raise SystemExit(f"error: {path}: no snapshot {snapshot} (the file holds {count})")
+        index = snapshot_index(handle, path, snapshot)
         contacts = handle[f"snapshots/{index:03d}/contacts"]
         if "type" not in contacts:
             raise SystemExit(f"error: {path}: snapshot {index:03d} has no contacts/type")

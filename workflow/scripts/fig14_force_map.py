@@ -4,7 +4,6 @@ proportional to its normal force f_n (the pair's contact points summed), drawn f
 particles whose centres lie in a vertical slab about the box's mid-plane y = const and
 projected on x-z, the compression axis z vertical. Strong contacts (f_n > <f_n>, the
 mean over every force-bearing pair of the sample) dark, weak ones light."""
-import argparse
 import sys
 from pathlib import Path
 
@@ -17,7 +16,8 @@ from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E4
 from matplotlib.lines import Line2D  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from force_maps import box_frame, force_map_main  # noqa: E402
+from outputs import figure_arguments, open_polyshear_h5, run, sample_arguments, snapshot_index  # noqa: E402
 
 LABEL = {"S1": "S1 (polyhedra)", "S2": "S2 (spheres)"}
 STRONG, WEAK = "0.05", "0.68"
@@ -53,13 +53,7 @@ def slab_mask(position, centre, half_width, axis=1):
 
 def read_last_snapshot(path, snapshot=-1):
     with open_polyshear_h5(path, "shear") as handle:
-        group = handle.get("snapshots")
-        count = int(group.attrs.get("count", 0)) if group is not None else 0
-        if count == 0:
-            raise SystemExit(f"error: {path}: the file holds no snapshot")
-        index = snapshot if snapshot >= 0 else count + snapshot
-        if not 0 <= index < count:
-            raise SystemExit(f"error: {path}: no snapshot {snapshot} (the file holds {count})")
+        index = snapshot_index(handle, path, snapshot)
         try:
             state = handle[f"snapshots/{index:03d}"]
             contacts = state["contacts"]
@@ -79,12 +73,7 @@ def read_last_snapshot(path, snapshot=-1):
 
 
 def draw_force_map(axes, data, half_width_in_d):
-    walls = np.asarray(data["walls"], dtype=float)
-    lower = np.array([walls[0, 0], walls[2, 1], walls[4, 2]])
-    upper = np.array([walls[1, 0], walls[3, 1], walls[5, 2]])
-    d = float(np.mean(data["diameter"]))
-    position = (np.asarray(data["position"]) - lower) / d  # in mean diameters from the lower corner
-    extent = (upper - lower) / d
+    position, extent, d = box_frame(data)  # in mean diameters from the lower corner
     pairs, fn = pair_normal_forces(data["body_a"], data["body_b"], data["normal"], data["force"])
     bearing = fn > 0
     mean = fn[bearing].mean() if bearing.any() else 0.0
@@ -144,20 +133,7 @@ def force_map_figure(samples, half_width_in_d):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SHEAR_H5"), required=True,
-                        help="a sample's name (S1, S2) and its shear file; repeatable")
-    parser.add_argument("--snapshot", type=int, default=-1, help="snapshot index (default -1: the last)")
-    parser.add_argument("--slab", type=float, default=1.0,
-                        help="half-thickness of the slab about the mid-plane, in mean diameters")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
-    args = parser.parse_args(argv)
-    if args.slab <= 0:
-        parser.error("--slab must be > 0")
-    samples = {name: read_last_snapshot(path, args.snapshot) for name, path in args.sample}
-    provenance = {name: provenance_of_h5(path).get("git_commit", "") for name, path in args.sample}
-    save_figure(force_map_figure(samples, args.slab), args.output, {"git_commit": provenance}, args.dpi)
+    force_map_main(argv, __doc__, "S1, S2", read_last_snapshot, force_map_figure)
 
 
 def from_snakemake(rule):

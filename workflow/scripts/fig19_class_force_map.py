@@ -5,7 +5,6 @@ of width proportional to its normal force f_n (the pair's points summed), for th
 particles whose centres lie in a slab about the box's mid-plane y = const, projected
 on x-z with the compression axis z vertical. Simple contacts red, double green,
 triple blue (the paper's colours); the class is the snapshot's `contacts/type`."""
-import argparse
 import sys
 from pathlib import Path
 
@@ -19,7 +18,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fig14_force_map import LABEL, WIDEST, slab_mask  # noqa: E402
-from outputs import figure_arguments, open_polyshear_h5, provenance_of_h5, run, sample_arguments, save_figure  # noqa: E402
+from force_maps import box_frame, force_map_main  # noqa: E402
+from outputs import figure_arguments, open_polyshear_h5, run, sample_arguments, snapshot_index  # noqa: E402
 
 CLASS_COLOUR = {1: "tab:red", 2: "tab:green", 3: "tab:blue"}
 CLASS_NAME = {1: "simple", 2: "double", 3: "triple"}
@@ -47,13 +47,7 @@ def pair_forces_by_class(body_a, body_b, normal, force, kind):
 
 def read_snapshot(path, snapshot=-1):
     with open_polyshear_h5(path, "shear") as handle:
-        group = handle.get("snapshots")
-        count = int(group.attrs.get("count", 0)) if group is not None else 0
-        if count == 0:
-            raise SystemExit(f"error: {path}: the file holds no snapshot")
-        index = snapshot if snapshot >= 0 else count + snapshot
-        if not 0 <= index < count:
-            raise SystemExit(f"error: {path}: no snapshot {snapshot} (the file holds {count})")
+        index = snapshot_index(handle, path, snapshot)
         try:
             state = handle[f"snapshots/{index:03d}"]
             contacts = state["contacts"]
@@ -71,12 +65,7 @@ def read_snapshot(path, snapshot=-1):
 
 
 def prepare(data, half_width_in_d):
-    walls = np.asarray(data["walls"], dtype=float)
-    lower = np.array([walls[0, 0], walls[2, 1], walls[4, 2]])
-    upper = np.array([walls[1, 0], walls[3, 1], walls[5, 2]])
-    d = float(np.mean(data["diameter"]))
-    position = (np.asarray(data["position"]) - lower) / d
-    extent = (upper - lower) / d
+    position, extent, _ = box_frame(data)
     pairs, fn, classes = pair_forces_by_class(data["body_a"], data["body_b"], data["normal"], data["force"],
                                               data["kind"])
     bearing = fn > 0
@@ -122,20 +111,7 @@ def class_force_map_figure(samples, half_width_in_d):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SHEAR_H5"), required=True,
-                        help="a sample's name (S1) and its shear file; repeatable")
-    parser.add_argument("--snapshot", type=int, default=-1, help="snapshot index (default -1: the last)")
-    parser.add_argument("--slab", type=float, default=1.0,
-                        help="half-thickness of the slab about the mid-plane, in mean diameters")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
-    args = parser.parse_args(argv)
-    if args.slab <= 0:
-        parser.error("--slab must be > 0")
-    samples = {name: read_snapshot(path, args.snapshot) for name, path in args.sample}
-    provenance = {name: provenance_of_h5(path).get("git_commit", "") for name, path in args.sample}
-    save_figure(class_force_map_figure(samples, args.slab), args.output, {"git_commit": provenance}, args.dpi)
+    force_map_main(argv, __doc__, "S1", read_snapshot, class_force_map_figure)
 
 
 def from_snakemake(rule):

@@ -31,6 +31,19 @@ def open_polyshear_h5(path, kind):
     return handle
 
 
+def snapshot_index(handle, path, snapshot=-1):
+    """The index of snapshot `snapshot` (negative: from the last) of an open shear file,
+    or stops with a one-line error when the file holds no such snapshot."""
+    group = handle.get("snapshots")
+    count = int(group.attrs.get("count", 0)) if group is not None else 0
+    if count == 0:
+        raise SystemExit(f"error: {path}: the file holds no snapshot")
+    index = snapshot if snapshot >= 0 else count + snapshot
+    if not 0 <= index < count:
+        raise SystemExit(f"error: {path}: no snapshot {snapshot} (the file holds {count})")
+    return index
+
+
 def provenance_of_h5(path):
     """The /provenance attributes of a polyshear HDF5 file, as a dict of strings."""
     path = Path(path)
