@@ -46,26 +46,11 @@ analyze::ContactSet contact_set(const Snapshot& snapshot) {
   analyze::ContactSet set;
   set.particle_count = particles;
   set.volume = box_of(snapshot.packing).volume();
-  std::size_t first = 0;
-  while (first < contacts.gap.size()) {
-    std::size_t end = first + 1;
-    while (end < contacts.gap.size() && contacts.body_a[end] == contacts.body_a[first] &&
-           contacts.body_b[end] == contacts.body_b[first])
-      ++end;
-    Vec3 force_on_b = Vec3::Zero(), point = Vec3::Zero();
-    double normal_impulse = 0;
-    for (std::size_t k = first; k < end; ++k) {
-      force_on_b += contacts.force[k];
-      point += contacts.point[k];
-      normal_impulse += contacts.impulse[k][0];
-    }
-    if (normal_impulse <= 0) {
-      first = end;
-      continue;
-    }
-    point /= double(end - first);
-    const int a = contacts.body_a[first], b = contacts.body_b[first];
-    const int points = contacts.type[first];
+  for (const SnapshotPair& pair : snapshot_pairs(contacts)) {
+    if (pair.normal_impulse <= 0) continue;
+    const int a = pair.body_a, b = pair.body_b, points = pair.type;
+    const Vec3& force_on_b = pair.force;
+    const Vec3& point = pair.mean_point;
     if (a >= 0 && b >= 0) {
       set.add(a, b, position[std::size_t(b)] - position[std::size_t(a)], force_on_b, points);
     } else if (a >= 0) {
@@ -73,7 +58,6 @@ analyze::ContactSet contact_set(const Snapshot& snapshot) {
     } else if (b >= 0) {
       set.add(b, particles - 1 - a, point - position[std::size_t(b)], -force_on_b, points, true);
     }
-    first = end;
   }
   return set;
 }

@@ -91,32 +91,21 @@ vtk::PolyData forces_of(const Snapshot& snapshot) {
     ids.push_back(b);
   }
   std::vector<double> fn, ft, type, points, first_body, second_body;
-  std::size_t first = 0;
-  while (first < contacts.gap.size()) {
-    std::size_t end = first + 1;
-    while (end < contacts.gap.size() && contacts.body_a[end] == contacts.body_a[first] &&
-           contacts.body_b[end] == contacts.body_b[first])
-      ++end;
-    const int a = contacts.body_a[first], b = contacts.body_b[first];
-    Vec3 force = Vec3::Zero();
-    double normal_impulse = 0;
-    for (std::size_t k = first; k < end; ++k) {
-      force += contacts.force[k];
-      normal_impulse += contacts.impulse[k][0];
-    }
-    if (a >= 0 && b >= 0 && normal_impulse > 0) {
+  for (const SnapshotPair& pair : snapshot_pairs(contacts)) {
+    const int a = pair.body_a, b = pair.body_b;
+    const Vec3& force = pair.force;
+    if (a >= 0 && b >= 0 && pair.normal_impulse > 0) {
       const Vec3 branch = position[std::size_t(b)] - position[std::size_t(a)];
       const Vec3 n = branch.normalized();
       const double normal = force.dot(n);
       data.lines.push_back({a, b});
       fn.push_back(normal);
       ft.push_back((force - normal * n).norm());
-      type.push_back(contacts.type.empty() ? 1 : contacts.type[first]);
-      points.push_back(double(end - first));
+      type.push_back(pair.type);
+      points.push_back(double(pair.points()));
       first_body.push_back(a);
       second_body.push_back(b);
     }
-    first = end;
   }
   double mean = 0;
   for (const double f : fn) mean += f;

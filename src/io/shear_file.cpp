@@ -182,6 +182,30 @@ StepperMemory read_memory(const h5::Group& group, const Packing& packing) {
 
 }  // namespace
 
+std::vector<SnapshotPair> snapshot_pairs(const ContactSnapshot& contacts) {
+  std::vector<SnapshotPair> pairs;
+  std::size_t first = 0;
+  while (first < contacts.gap.size()) {
+    SnapshotPair pair;
+    pair.first = first;
+    pair.body_a = contacts.body_a[first];
+    pair.body_b = contacts.body_b[first];
+    pair.type = contacts.type.empty() ? 1 : contacts.type[first];
+    std::size_t end = first;
+    for (; end < contacts.gap.size() && contacts.body_a[end] == pair.body_a && contacts.body_b[end] == pair.body_b;
+         ++end) {
+      pair.force += contacts.force[end];
+      pair.mean_point += contacts.point[end];
+      pair.normal_impulse += contacts.impulse[end][0];
+    }
+    pair.end = end;
+    pair.mean_point /= static_cast<double>(end - first);
+    pairs.push_back(pair);
+    first = end;
+  }
+  return pairs;
+}
+
 ContactSnapshot snapshot_contacts(const Packing& packing, const MoreauJean& stepper) {
   ContactSnapshot snapshot;
   const double h = stepper.options().time_step;

@@ -23,6 +23,20 @@ struct ContactSnapshot {
   std::vector<Vec3> force;                   // [points] world, on b, N (impulse / dt)
 };
 
+// One pair of bodies of a snapshot, its points [first, end) summed: the engine emits
+// a pair's points next to each other, so a pass over the points finds the pairs.
+struct SnapshotPair {
+  std::size_t first = 0, end = 0;  // its points
+  int body_a = 0, body_b = 0;      // file order, as in ContactSnapshot
+  int type = 1;                    // the pair's class
+  Vec3 force = Vec3::Zero();       // on b, summed over its points, N
+  Vec3 mean_point = Vec3::Zero();  // mean of its points, m
+  double normal_impulse = 0;       // summed over its points, N s
+  std::size_t points() const { return end - first; }
+};
+
+std::vector<SnapshotPair> snapshot_pairs(const ContactSnapshot& contacts);
+
 struct Snapshot {
   double target_strain = 0;  // dH/H0 asked for
   double vertical_strain = 0;
