@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
 
 ANGULAR = ["snapshot", "epsq", "theta", "P", "mean_length", "mean_fn", "mean_ft"]
 SNAPSHOT = ["snapshot", "epsq", "a_fit", "a_n_fit", "a_t_fit", "a_l_fit"]
@@ -137,10 +137,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    triples = []
-    for name, angular, snapshots in zip(rule.params.samples, rule.input.angular, rule.input.snapshots):
-        triples += ["--sample", name, angular, snapshots]
-    return triples + figure_arguments(rule)
+    return sample_arguments(rule, "angular", "snapshots") + figure_arguments(rule)
 
 
 if __name__ == "__main__":

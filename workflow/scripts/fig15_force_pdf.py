@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
 
 PDF = ["snapshot", "epsq", "bins", "f", "density"]
 SNAPSHOT = ["snapshot", "epsq", "beta", "alpha"]
@@ -143,10 +143,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    triples = []
-    for name, pdf, snapshots in zip(rule.params.samples, rule.input.force_pdf, rule.input.snapshots):
-        triples += ["--sample", name, pdf, snapshots]
-    return triples + figure_arguments(rule)
+    return sample_arguments(rule, "force_pdf", "snapshots") + figure_arguments(rule)
 
 
 if __name__ == "__main__":

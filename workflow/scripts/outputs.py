@@ -127,11 +127,13 @@ def save_figure(figure, paths, provenance, dpi):
         os.replace(temporary, path)
 
 
-def sample_arguments(rule):
-    """`--sample NAME FILE` for each of a rule's samples (params.samples) and inputs."""
+def sample_arguments(rule, *inputs):
+    """`--sample NAME FILE...` for each of a rule's samples (params.samples): its file in
+    rule.input, or with named inputs given, its file in each of those input lists."""
+    files = zip(*(getattr(rule.input, key) for key in inputs)) if inputs else ((path,) for path in rule.input)
     arguments = []
-    for name, path in zip(rule.params.samples, rule.input):
-        arguments += ["--sample", name, path]
+    for name, paths in zip(rule.params.samples, files):
+        arguments += ["--sample", name, *paths]
     return arguments
 
 

@@ -34,7 +34,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fig06_stress_dilatancy import dilation_angle, friction_angle  # noqa: E402
 from outputs import (csv_comment, open_polyshear_h5, provenance_of_csv, provenance_of_h5, read_table,  # noqa: E402
-                     run, text, write_text)
+                     run, sample_arguments, text, write_text)
 
 SERIES = ["epsq", "epsp", "p", "q", "q_over_p", "z", "inertial_number", "vertical_strain"]
 SNAPSHOTS = ["snapshot", "epsq", "q_over_p", "a", "a_l", "a_n", "a_t", "prediction", "weak_fraction",
@@ -488,12 +488,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    pairs = []
-    for name, series, snapshots, connectivity, packing in zip(rule.params.samples, rule.input.series,
-                                                               rule.input.snapshots, rule.input.connectivity,
-                                                               rule.input.packing):
-        pairs += ["--sample", name, series, snapshots, connectivity, packing]
-    return pairs + ["--shapes", rule.input.shapes, "--study", rule.params.study,
+    return sample_arguments(rule, "series", "snapshots", "connectivity", "packing") + ["--shapes", rule.input.shapes, "--study", rule.params.study,
                     "--critical-fraction", rule.params.critical_fraction, "--window", rule.params.window,
                     "--csv", rule.output.csv, "--markdown", rule.output.markdown]
 
