@@ -1,13 +1,17 @@
 // polyshear deposit and polyshear compress: the preparation of a sample.
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
 #include "apps/progress.hpp"
 #include "apps/step_options.hpp"
+#include "io/compress_checkpoint.hpp"
 #include "io/packing_file.hpp"
 #include "io/shape_library_file.hpp"
 #include "protocol/loading.hpp"
@@ -63,8 +67,43 @@ struct CompressOptions {
   std::string output;
   CompressionParams params;
   SteppingFlags stepping;
+  double checkpoint_every = 300;  // s of wall time
   std::string config = "{}";
 };
+
+// The physics and the criterion of the run; a checkpoint made under others is refused.
+std::string compression_settings(const CompressOptions& options, const StepOptions& step) {
+  auto settings = stepping_settings(options.stepping, step);
+  const CompressionParams& p = options.params;
+  settings["confining"] = p.confining;
+  settings["kinetic_tolerance"] = p.kinetic_tolerance;
+  settings["stress_tolerance"] = p.stress_tolerance;
+  settings["quiet_time"] = p.quiet_time;
+  settings["check_every"] = p.check_every;
+  return settings.dump();
+}
+
+struct CompressionRun {
+  Packing packing;
+  CompressionState state;
+  std::optional<StepperMemory> memory;
+};
+
+CompressionRun start_or_resume(const CompressOptions& options, const CompressionParams& params,
+                               const std::string& settings) {
+  const auto checkpoint = checkpoint_path(options.output);
+  if (std::filesystem::exists(checkpoint)) {
+    auto file = read_compress_checkpoint(checkpoint);
+    if (file.checkpoint.settings != settings)
+      throw std::runtime_error(checkpoint.string() + " was made with other settings; delete it to start afresh");
+    spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), file.checkpoint.memory.time,
+                 file.checkpoint.memory.steps);
+    return {std::move(file.packing), std::move(file.checkpoint.state), std::move(file.checkpoint.memory)};
+  }
+  CompressionRun run{read_packing(options.input), {}, std::nullopt};
+  start_compression(run.packing, params);
+  return run;
+}
 
 std::string compression_report(const Packing& packing, const MoreauJean& stepper, const CompressionState& state) {
   const Box box = box_of(packing);
@@ -83,15 +122,17 @@ std::string compression_report(const Packing& packing, const MoreauJean& stepper
 }
 
 void run_compress(const CompressOptions& options, const Invocation& invocation) {
-  PackingStage previous;
-  auto packing = read_packing(options.input, &previous);
   CompressionParams params = options.params;
   params.laws = options.stepping.laws;
-  start_compression(packing, params);
-  MoreauJean stepper(packing.scene, resolved_step_options(options.stepping));
-  CompressionState state;
+  const StepOptions step_options = resolved_step_options(options.stepping);
+  const std::string settings = compression_settings(options, step_options);
+  auto [packing, state, memory] = start_or_resume(options, params, settings);
+  MoreauJean stepper(packing.scene, step_options);
+  if (memory) stepper.restore(*memory);
+  const Provenance provenance{invocation.command_line, options.config, 0};
   Progress progress("compress", options.stepping.progress_interval);
-  std::uint64_t seed = 0;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const long first_step = state.steps;
   while (!state.in_equilibrium) {
     auto report = stepper.step();
     ++state.steps;
@@ -101,17 +142,22 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
     progress.report(fmt::format("t {:.3f} s  solid fraction {:.4f}  Ek/(s0 d^3) {:.2e}  stress mismatch {:.2f}%  "
                                 "sweeps {}  {:.0f} steps/s",
                                 state.time, state.solid_fraction, state.kinetic, 100 * state.stress_mismatch,
-                                report.sweeps, double(state.steps) / std::max(progress.elapsed(), 1e-9)),
+                                report.sweeps, double(state.steps - first_step) / std::max(progress.elapsed(), 1e-9)),
                     -1);
     if (state.time > params.max_time)
       throw std::runtime_error(fmt::format("no equilibrium after {} s of simulated time (kinetic {:.2e}, stress "
                                            "mismatch {:.2f}%): raise --max-time or relax the criterion",
                                            params.max_time, state.kinetic, 100 * state.stress_mismatch));
+    const auto now = std::chrono::steady_clock::now();
+    if (!state.in_equilibrium && std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint_every) {
+      write_compress_checkpoint(checkpoint_path(options.output), packing, {settings, stepper.memory(), state}, provenance);
+      last_checkpoint = now;
+    }
   }
   progress.finish();
   auto report = compression_report(packing, stepper, state);
-  write_packing(options.output, packing, {"compress", state.time, state.steps, report},
-                {invocation.command_line, options.config, seed});
+  write_packing(options.output, packing, {"compress", state.time, state.steps, report}, provenance);
+  std::filesystem::remove(checkpoint_path(options.output));
   spdlog::info("compressed in {} steps ({:.3f} s simulated, {:.1f} s wall): {}", state.steps, state.time,
                progress.elapsed(), report);
 }
@@ -156,7 +202,8 @@ void add_deposit_command(CLI::App& app, const Invocation& invocation) {
 void add_compress_command(CLI::App& app, const Invocation& invocation) {
   auto options = std::make_shared<CompressOptions>();
   auto* command = app.add_subcommand("compress", "isotropic compression: every wall stress-driven at the confining "
-                                                 "stress, zero gravity by default, until equilibrium");
+                                                 "stress, zero gravity by default, until equilibrium; resumes from "
+                                                 "OUTPUT.checkpoint if present");
   command->add_option("--input,-i", options->input, "packing file (HDF5)")->required()->check(CLI::ExistingFile);
   command->add_option("--output,-o", options->output, "compressed packing file (HDF5)")->required();
   auto& p = options->params;
@@ -177,6 +224,9 @@ void add_compress_command(CLI::App& app, const Invocation& invocation) {
       ->capture_default_str();
   command->add_option("--check-every", p.check_every, "steps between evaluations of the criterion")
       ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  command->add_option("--checkpoint-every", options->checkpoint_every, "seconds of wall time between checkpoints")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   add_stepping_flags(*command, options->stepping);
   add_provenance_config_option(*command, options->config);

@@ -29,21 +29,14 @@ struct ShearOptions {
 
 // The physics of the run; a checkpoint made under other settings is refused.
 std::string settings_of(const ShearOptions& options, const StepOptions& step) {
-  nlohmann::ordered_json settings = {
-      {"confining", options.params.confining},   {"velocity", options.params.velocity},
-      {"max_strain", options.params.max_strain}, {"friction", options.stepping.laws.particle_friction},
-      {"wall_friction", options.stepping.laws.wall_friction}, {"restitution", options.stepping.laws.restitution},
-      {"dt", step.time_step},                    {"theta", step.theta},
-      {"tolerance", step.nlgs.tolerance},        {"max_sweeps", step.nlgs.max_sweeps},
-      {"gravity", {step.gravity.x(), step.gravity.y(), step.gravity.z()}},
-      {"alert_distance", step.alert_distance},   {"margin", step.margin},
-      {"face_points", step.polyhedra.face_points}, {"feature_tolerance", step.polyhedra.feature_tolerance},
-      {"wall_speed_limit", step.wall_speed_limit},
-      {"snapshots", options.snapshots},          {"series_every", options.series_every}};
+  auto settings = stepping_settings(options.stepping, step);
+  settings["confining"] = options.params.confining;
+  settings["velocity"] = options.params.velocity;
+  settings["max_strain"] = options.params.max_strain;
+  settings["snapshots"] = options.snapshots;
+  settings["series_every"] = options.series_every;
   return settings.dump();
 }
-
-std::filesystem::path checkpoint_path(const std::string& output) { return output + ".checkpoint"; }
 
 struct ShearRun {
   Packing packing;

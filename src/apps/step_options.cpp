@@ -68,6 +68,22 @@ StepOptions resolved_step_options(const SteppingFlags& flags) {
   return options;
 }
 
+nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepOptions& step) {
+  return {{"friction", flags.laws.particle_friction},
+          {"wall_friction", flags.laws.wall_friction},
+          {"restitution", flags.laws.restitution},
+          {"dt", step.time_step},
+          {"theta", step.theta},
+          {"tolerance", step.nlgs.tolerance},
+          {"max_sweeps", step.nlgs.max_sweeps},
+          {"gravity", {step.gravity.x(), step.gravity.y(), step.gravity.z()}},
+          {"alert_distance", step.alert_distance},
+          {"margin", step.margin},
+          {"face_points", step.polyhedra.face_points},
+          {"feature_tolerance", step.polyhedra.feature_tolerance},
+          {"wall_speed_limit", step.wall_speed_limit}};
+}
+
 void check_finite_state(const Packing& packing, double time) {
   const auto& state = packing.scene.state;
   for (std::size_t body = 0; body < state.position.size(); ++body)

@@ -1,6 +1,9 @@
 #pragma once
 // The physics knobs shared by every stage that steps a packing, as CLI flags.
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "protocol/loading.hpp"
@@ -20,6 +23,13 @@ struct SteppingFlags {
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
 // Gravity from the flag, the thread count set; throws on a malformed gravity.
 StepOptions resolved_step_options(const SteppingFlags& flags);
+
+// The physics of a run that steps, as JSON: what a checkpoint records, so that a
+// run resumed under other settings is refused.
+nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepOptions& step);
+
+// Where a long run OUTPUT keeps the checkpoint it resumes from.
+inline std::filesystem::path checkpoint_path(const std::string& output) { return output + ".checkpoint"; }
 
 // Stops a run whose state has become NaN or infinite, naming the body and the time.
 void check_finite_state(const Packing& packing, double time);

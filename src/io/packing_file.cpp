@@ -337,7 +337,7 @@ Packing read_packing_group(const h5::Group& root) {
 }
 
 void write_packing(const std::filesystem::path& path, const Packing& packing, const PackingStage& stage,
-                   const Provenance& provenance) {
+                   const Provenance& provenance, const std::function<void(const h5::Group&)>& more) {
   auto file = h5::File::create(path, "packing");
   auto root = file.root();
   root.set_attribute("format_version", format_version);
@@ -348,6 +348,7 @@ void write_packing(const std::filesystem::path& path, const Packing& packing, co
   stage_group.set_attribute("steps", static_cast<std::int64_t>(stage.steps));
   stage_group.set_attribute("report", stage.report.empty() ? std::string("{}") : stage.report);
   write_packing_group(root, packing);
+  if (more) more(root);
   file.commit();
 }
 

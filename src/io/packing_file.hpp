@@ -2,6 +2,7 @@
 // Packing files (kind "packing"): the bodies, box walls and contact laws of a
 // sample at one stage of the protocol. Layout in docs/file-formats.md.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "io/h5.hpp"
@@ -20,8 +21,9 @@ struct PackingStage {
 void write_packing_group(const h5::Group& root, const Packing& packing);
 Packing read_packing_group(const h5::Group& root);
 
+// `more` writes further groups into the root before the file is committed.
 void write_packing(const std::filesystem::path& path, const Packing& packing, const PackingStage& stage,
-                   const Provenance& provenance);
+                   const Provenance& provenance, const std::function<void(const h5::Group&)>& more = {});
 Packing read_packing(const std::filesystem::path& path, PackingStage* stage = nullptr);
 
 }  // namespace polyshear

@@ -10,6 +10,25 @@ constexpr int particle_material = 0;
 constexpr int wall_material = 1;
 constexpr std::size_t bottom = 4, top = 5;
 
+StressCheck stress_check(const Packing& packing, const MoreauJean& stepper, double confining) {
+  StressCheck check{stepper.time(), {}};
+  check.relative[0] = invariants(internal_stress(packing, stepper)).p / confining;
+  const auto walls = wall_stresses(packing, stepper);
+  for (std::size_t k = 0; k < walls.size(); ++k) check.relative[k + 1] = walls[k] / confining;
+  return check;
+}
+
+// largest |mean - 1| over the window, one mean per stress
+double mean_mismatch(const std::deque<StressCheck>& window) {
+  double mismatch = 0;
+  for (std::size_t k = 0; k < 7; ++k) {
+    double sum = 0;
+    for (const auto& check : window) sum += check.relative[k];
+    mismatch = std::max(mismatch, std::abs(sum / double(window.size()) - 1));
+  }
+  return mismatch;
+}
+
 }  // namespace
 
 void apply_contact_laws(Packing& packing, const ContactLaws& laws) {
@@ -26,17 +45,20 @@ void update_compression(const Packing& packing, const MoreauJean& stepper, const
                         CompressionState& state) {
   state.time = stepper.time();
   state.kinetic = relative_kinetic_energy(packing, stepper, params.confining);
-  double mismatch = std::abs(invariants(internal_stress(packing, stepper)).p / params.confining - 1);
-  for (double stress : wall_stresses(packing, stepper)) mismatch = std::max(mismatch, std::abs(stress / params.confining - 1));
-  state.stress_mismatch = mismatch;
   state.solid_fraction = solid_fraction(packing);
-  const bool holds = state.kinetic <= params.kinetic_tolerance && mismatch <= params.stress_tolerance;
-  if (!holds) {
+  if (state.kinetic > params.kinetic_tolerance) {
     state.quiet_since = -1;
+    state.quiet_window.clear();
   } else if (state.quiet_since < 0) {
     state.quiet_since = state.time;
   }
-  state.in_equilibrium = holds && state.time - state.quiet_since >= params.quiet_time;
+  // the window keeps the checks of the last quiet_time (at least the newest one)
+  state.quiet_window.push_back(stress_check(packing, stepper, params.confining));
+  while (state.quiet_window.size() > 1 && state.time - state.quiet_window.front().time > params.quiet_time)
+    state.quiet_window.pop_front();
+  state.stress_mismatch = mean_mismatch(state.quiet_window);
+  state.in_equilibrium = state.quiet_since >= 0 && state.time - state.quiet_since >= params.quiet_time &&
+                         state.stress_mismatch <= params.stress_tolerance;
 }
 
 void start_shear(Packing& packing, const ShearParams& params) {

@@ -1,6 +1,7 @@
 #pragma once
 // The two loadings of the paper's protocol, stepped by the caller so that it can
 // write series, snapshots and checkpoints between steps (the protocol knows no files).
+#include <deque>
 #include <functional>
 
 #include "protocol/measure.hpp"
@@ -15,9 +16,14 @@ struct ContactLaws {
 void apply_contact_laws(Packing& packing, const ContactLaws& laws);
 
 // Isotropic compression: every wall stress-driven at sigma0, until equilibrium:
-// relative kinetic energy <= kinetic_tolerance, and every wall stress and the mean
-// internal stress within stress_tolerance of sigma0, both holding without a break
-// for quiet_time.
+// relative kinetic energy <= kinetic_tolerance at every check for quiet_time without
+// a break, and every wall stress and the mean internal stress, each averaged over
+// the checks of that quiet_time, within stress_tolerance of sigma0.
+// Why averaged: one step's stresses are its impulses over h, and they carry the part
+// of the impulses an NLGS stopped at its sweep cap has not settled; in a large
+// polyhedra packing that part swings the instantaneous stresses by several percent
+// from step to step while the packing is at rest. Momentum balance holds on the mean
+// over time, which is what a static equilibrium asserts.
 struct CompressionParams {
   double confining = 1e4;          // sigma0, Pa
   ContactLaws laws;
@@ -28,14 +34,22 @@ struct CompressionParams {
   int check_every = 20;            // steps between two evaluations of the criterion
 };
 
+// The stresses of one check, relative to sigma0: the internal mean stress, then
+// the six walls.
+struct StressCheck {
+  double time = 0;
+  std::array<double, 7> relative{};
+};
+
 struct CompressionState {
   double time = 0;
   long steps = 0;
   double kinetic = 0;           // relative kinetic energy
-  double stress_mismatch = 0;   // largest relative deviation from sigma0
-  double quiet_since = -1;      // time the criterion started to hold, -1 if it does not
+  double stress_mismatch = 0;   // largest relative deviation from sigma0 of the quiet window's means
+  double quiet_since = -1;      // time the kinetic criterion started to hold, -1 if it does not
   double solid_fraction = 0;
   bool in_equilibrium = false;
+  std::deque<StressCheck> quiet_window;  // the checks since quiet_since, oldest first
 };
 
 // Sets the drives and laws for the compression.

@@ -44,26 +44,33 @@ def read_result(path):
         }
 
 
-def test_killed_shear_resumes_to_the_same_state(compressed):
-    uninterrupted = compressed / "straight.h5"
-    subprocess.run(shear_command(compressed, uninterrupted, 1e6), check=True, capture_output=True)
-
-    resumed = compressed / "resumed.h5"
-    checkpoint = compressed / "resumed.h5.checkpoint"
-    process = subprocess.Popen(shear_command(compressed, resumed, 0.5), stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
+def kill_after_first_checkpoint(command, checkpoint):
+    """Runs the command until it has written its checkpoint, then kills it hard."""
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while not checkpoint.exists() and process.poll() is None and time.time() < deadline:
         time.sleep(0.05)
     assert checkpoint.exists(), "no checkpoint was written before the run ended"
     process.send_signal(signal.SIGKILL)
     process.wait()
-    assert not resumed.exists(), "the run ended before it could be killed: make it longer"
 
-    rerun = subprocess.run(shear_command(compressed, resumed, 0.5), capture_output=True, text=True)
+
+def resume(command, output, checkpoint):
+    assert not output.exists(), "the run ended before it could be killed: make it longer"
+    rerun = subprocess.run(command, capture_output=True, text=True)
     assert rerun.returncode == 0, rerun.stderr
     assert "resuming from" in rerun.stderr
     assert not checkpoint.exists()
+
+
+def test_killed_shear_resumes_to_the_same_state(compressed):
+    uninterrupted = compressed / "straight.h5"
+    subprocess.run(shear_command(compressed, uninterrupted, 1e6), check=True, capture_output=True)
+
+    resumed = compressed / "resumed.h5"
+    checkpoint = compressed / "resumed.h5.checkpoint"
+    kill_after_first_checkpoint(shear_command(compressed, resumed, 0.5), checkpoint)
+    resume(shear_command(compressed, resumed, 0.5), resumed, checkpoint)
 
     straight, again = read_result(uninterrupted), read_result(resumed)
     assert np.array_equal(straight["final"], again["final"])
@@ -72,15 +79,24 @@ def test_killed_shear_resumes_to_the_same_state(compressed):
         assert np.array_equal(values, again["series"][name]), name
 
 
+def test_killed_compression_resumes_to_the_same_state(compressed):
+    def command(output):
+        return [str(PROGRAM), "compress", "-i", str(compressed / "deposit.h5"), "-o", str(output), "--threads", "1",
+                "--checkpoint-every", "0.3"]
+
+    resumed = compressed / "compress-resumed.h5"
+    checkpoint = compressed / "compress-resumed.h5.checkpoint"
+    kill_after_first_checkpoint(command(resumed), checkpoint)
+    resume(command(resumed), resumed, checkpoint)
+    with h5py.File(compressed / "compress.h5") as straight, h5py.File(resumed) as again:
+        for name in ("position", "orientation", "velocity"):
+            assert np.array_equal(straight[f"particles/{name}"][()], again[f"particles/{name}"][()]), name
+        assert straight["stage"].attrs["report"] == again["stage"].attrs["report"]
+
+
 def test_a_checkpoint_of_other_settings_is_refused(compressed):
     output = compressed / "other.h5"
-    process = subprocess.Popen(shear_command(compressed, output, 0.3), stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while not (compressed / "other.h5.checkpoint").exists() and time.time() < deadline:
-        time.sleep(0.05)
-    process.send_signal(signal.SIGKILL)
-    process.wait()
+    kill_after_first_checkpoint(shear_command(compressed, output, 0.3), compressed / "other.h5.checkpoint")
     command = shear_command(compressed, output, 0.3) + ["--velocity", "0.2"]
     result = subprocess.run(command, capture_output=True, text=True)
     assert result.returncode == 1 and "made with other settings" in result.stderr

@@ -89,6 +89,7 @@ def compress_flags(wildcards):
         f" --kinetic-tolerance {compress['kinetic_tolerance']}"
         f" --stress-tolerance {compress['stress_tolerance']}"
         f" --quiet-time {compress['quiet_time']} --max-time {compress['max_time']}"
+        f" --checkpoint-every {compress['checkpoint_every']}"
     )
 
 

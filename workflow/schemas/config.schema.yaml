@@ -298,6 +298,12 @@ properties:
         maximum: 1.0e+6
         default: 60
         description: give up after this much simulated time (s)
+      checkpoint_every:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 300
+        description: seconds of wall time between checkpoints
   shear:
     type: object
     additionalProperties: false

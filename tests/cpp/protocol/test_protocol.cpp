@@ -96,6 +96,12 @@ class CompressedPacking : public ::testing::Test {
 
 TEST_F(CompressedPacking, ReachesEquilibriumByTheStatedCriterion) {
   ASSERT_TRUE(state_->in_equilibrium) << "after " << state_->time << " s";
+  // the stress means cover the quiet time, to within one check interval
+  const double span = state_->quiet_window.back().time - state_->quiet_window.front().time;
+  const double check_interval = params_.check_every * StepOptions{}.time_step;
+  EXPECT_LE(span, params_.quiet_time);
+  EXPECT_GT(span, params_.quiet_time - 1.5 * check_interval);
+  EXPECT_LE(state_->stress_mismatch, params_.stress_tolerance);
   EXPECT_LE(relative_kinetic_energy(*packing_, *stepper_, params_.confining), params_.kinetic_tolerance);
   for (double stress : wall_stresses(*packing_, *stepper_))
     EXPECT_NEAR(stress / params_.confining, 1, params_.stress_tolerance);
