@@ -1,6 +1,7 @@
 """The figure and table scripts on small inputs with known answers."""
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 from PIL import Image
@@ -143,3 +144,26 @@ def test_report_embeds_figures_and_tables(tmp_path):
     assert "<h2>Shapes</h2>" in page and "sphericity" in page
     with pytest.raises(SystemExit, match="absent.png"):
         report.main(["--study", "t", "--figure", str(tmp_path / "absent.png"), "--output", str(output)])
+
+
+def test_series_figures_draw_replicas_as_mean_and_spread(tmp_path):
+    import series_figures
+
+    tables = [{"epsq": np.linspace(0, top, 60), "z": None} for top in (0.3, 0.4)]
+    tables[0]["z"] = 4.0 + tables[0]["epsq"]
+    tables[1]["z"] = 5.0 + tables[1]["epsq"]
+    epsq, mean, spread = series_figures.replica_statistics(tables, "z")
+    # the common range is the shorter replica's; mean and s.d. of two curves 1 apart
+    assert epsq[0] == 0 and epsq[-1] == pytest.approx(0.3)
+    assert np.allclose(mean, 4.5 + epsq) and np.allclose(spread, np.sqrt(0.5))
+    one_epsq, one_mean, none = series_figures.replica_statistics(tables[:1], "z")
+    assert none is None and np.array_equal(one_mean, tables[0]["z"])
+    groups = series_figures.group_replicas({"S1": 1, "S2": 2, "S1-r2": 3, "S1-r3": 4})
+    assert groups == {"S1": [1, 3, 4], "S2": [2]}
+    for name, q_over_p in (("S1", 0.46), ("S1-r2", 0.5), ("S2", 0.23)):
+        synthetic_shear(tmp_path / f"{name}.h5", q_over_p)
+    png = tmp_path / "fig04.png"
+    series_figures.main(["--sample", "S1", str(tmp_path / "S1.h5"), "--sample", "S1-r2", str(tmp_path / "S1-r2.h5"),
+                         "--sample", "S2", str(tmp_path / "S2.h5"), "--figure", "fig04", "--dpi", "50",
+                         "--output", str(png)])
+    assert Image.open(png).size[0] > 100

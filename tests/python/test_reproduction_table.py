@@ -69,12 +69,12 @@ def shapes_summary(path, command="build/polyshear shapes --count 3 --seed 1"):
     return path
 
 
-def s2_files(tmp_path, **changes):
-    files = dict(series=write(tmp_path / "S2_series.csv", changes.get("series", series_table())),
-                 snapshots=write(tmp_path / "S2_snapshots.csv", changes.get("snapshots", snapshots_table())),
-                 connectivity=write(tmp_path / "S2_connectivity.csv", connectivity_table()),
-                 packing=packing(tmp_path / "compress.h5"))
-    return ["--sample", "S2", files["series"], files["snapshots"], files["connectivity"], files["packing"]]
+def s2_files(tmp_path, run="S2", **changes):
+    files = dict(series=write(tmp_path / f"{run}_series.csv", changes.get("series", series_table())),
+                 snapshots=write(tmp_path / f"{run}_snapshots.csv", changes.get("snapshots", snapshots_table())),
+                 connectivity=write(tmp_path / f"{run}_connectivity.csv", connectivity_table()),
+                 packing=packing(tmp_path / f"{run}_compress.h5", particles=changes.get("particles", 2000)))
+    return ["--sample", run, files["series"], files["snapshots"], files["connectivity"], files["packing"]]
 
 
 def build(tmp_path, *samples, shapes=True):
@@ -100,7 +100,8 @@ def value(cell):
 
 def test_the_table_holds_the_known_values_and_deviations(tmp_path):
     table = build(tmp_path, *s2_files(tmp_path))
-    assert list(table.columns) == ["quantity", "sample", "paper", "ours", "deviation", "note"]
+    assert list(table.columns) == ["quantity", "sample", "paper", "ours", "deviation", "note", "spread", "replicas"]
+    assert set(table.replicas) == {1} and set(table.spread) == {""}
     # critical window: eps_q >= 0.75 * 0.4 = 0.3, where q/p = 0.25 and z = 4.2
     q = row(table, "q/p at the critical state", "S2")
     assert value(q.paper) == 0.23 and value(q.ours) == pytest.approx(0.25)
@@ -156,7 +157,7 @@ def test_a_missing_s1_keeps_its_rows_with_ours_empty_and_the_note(tmp_path):
     assert value(row(table, "k_s, simple contacts, critical state", "S1").paper) == 0.7
     markdown = (tmp_path / "reproduction.md").read_text()
     assert "study `synthetic`" in markdown and MISSING_S1 in markdown
-    assert "| q/p at the critical state | S2 | 0.23 | 0.25 | +0.02 |" in markdown
+    assert "| q/p at the critical state | S2 | 0.23 | 0.25 |  | +0.02 |" in markdown
     assert "S2 series" in markdown  # provenance
 
 
@@ -263,3 +264,23 @@ def test_the_class_rows_of_s1_and_the_ratio_of_strengths(tmp_path):
     assert "the paper states no number" in peak.note
     # S2's table lacks the class columns: its S1-only rows do not exist, and nothing breaks
     assert "S2" not in set(table[table.quantity.str.startswith("f_s/f_t")]["sample"])
+
+
+def test_replicas_give_their_mean_and_standard_deviation(tmp_path):
+    # three replicas of S2 whose z at the critical state is 4.2, 4.6, 5.0 and sizes 2000, 2100, 2200
+    runs = []
+    for k, z in enumerate([4.2, 4.6, 5.0]):
+        series = series_table()
+        series["z"] = np.where(series["epsq"] >= 0.3, z, 3.0)
+        runs += s2_files(tmp_path, run="S2" if k == 0 else f"S2-r{k + 1}", series=series, particles=2000 + 100 * k)
+    table = build(tmp_path, *runs)
+    z = row(table, "z, coordination number at the critical state", "S2")
+    assert value(z.ours) == pytest.approx(4.6) and value(z.spread) == pytest.approx(0.4)
+    assert z.replicas == 3 and "mean of 3 replicas" in z.note
+    size = row(table, "number of particles", "S2")
+    assert value(size.ours) == pytest.approx(2100) and value(size.spread) == pytest.approx(100)
+    # a value the replicas share exactly has zero spread, not an empty cell
+    q = row(table, "q/p at the critical state", "S2")
+    assert value(q.ours) == pytest.approx(0.25) and value(q.spread) == pytest.approx(0, abs=1e-12)
+    markdown = (tmp_path / "reproduction.md").read_text()
+    assert "| 0.4 (3) |" in markdown

@@ -27,10 +27,29 @@ SHAPES = config["shapes"]
 SAMPLES = [name for name in ("S1", "S2") if config["samples"][name]["enabled"]]
 # samples made of polyhedra: their deposit draws shapes from the library
 POLYHEDRON_SAMPLES = ["S1"]
+# replica k of a sample (k = 2..replicas) is the run "<sample>-r<k>": the same
+# protocol from a deposit drawn with seed + k - 1; replica 1 is the sample itself
+REPLICAS = config["replicas"]
+
+
+def replica_runs(sample):
+    return [sample] + [f"{sample}-r{k}" for k in range(2, REPLICAS + 1)]
+
+
+def base_sample(run):
+    return run.split("-r")[0]
+
+
+def replica_seed(run):
+    return config["seed"] + (int(run.split("-r")[1]) - 1 if "-r" in run else 0)
+
+
+# every run of the study: each sample's replicas, samples in paper order
+RUNS = [run for sample in SAMPLES for run in replica_runs(sample)]
 
 
 wildcard_constraints:
-    sample="|".join(SAMPLES),
+    sample="|".join(RUNS),
 
 # the whole resolved config, recorded by the program in every output it writes; it
 # travels in the environment, not as a rule param, so that changing one stage's knob
@@ -65,16 +84,16 @@ def physics_flags(wildcards):
 
 def deposit_shapes(wildcards):
     """The shape library a sample's deposit draws from (none for spheres)."""
-    return [f"{RESULTS}/shapes.h5"] if wildcards.sample in POLYHEDRON_SAMPLES else []
+    return [f"{RESULTS}/shapes.h5"] if base_sample(wildcards.sample) in POLYHEDRON_SAMPLES else []
 
 
 def deposit_flags(wildcards):
     deposit = config["deposit"]
-    sample = config["samples"][wildcards.sample]
+    sample = config["samples"][base_sample(wildcards.sample)]
     initial = sample.get("initial_solid_fraction", deposit["initial_solid_fraction"])
     shapes = "".join(f" --shapes {shlex.quote(path)}" for path in deposit_shapes(wildcards))
     return (
-        f"--particles {sample['particles']} --seed {config['seed']}{shapes}"
+        f"--particles {sample['particles']} --seed {replica_seed(wildcards.sample)}{shapes}"
         f" --diameters {' '.join(map(str, deposit['diameters']))}"
         f" --fractions {' '.join(map(str, deposit['fractions']))}"
         f" --density {deposit['density']} --initial-solid-fraction {initial}"

@@ -1,17 +1,18 @@
-# Figures of the shear series (paper figures 4, 5, 7) and of the snapshot analysis
-# (12, 13), every sample on one plot.
+# Figures of the shear series (paper figures 4, 5, 7; every replica, drawn as the
+# mean and spread of each sample) and of the snapshot analysis (12, 13), every
+# sample on one plot.
 
 
 rule series_figure:
     input:
-        expand(f"{RESULTS}/{{sample}}/shear.h5", sample=SAMPLES),
+        expand(f"{RESULTS}/{{sample}}/shear.h5", sample=RUNS),
     output:
         png=f"{RESULTS}/figures/{{figure}}.png",
         pdf=f"{RESULTS}/figures/{{figure}}.pdf",
     wildcard_constraints:
         figure="fig04|fig05|fig07",
     params:
-        samples=SAMPLES,
+        samples=RUNS,
         figure=lambda wildcards: wildcards.figure,
         dpi=config["figures"]["dpi"],
     log:

@@ -60,9 +60,9 @@ rule shear:
 
 rule protocol_all:
     input:
-        expand(f"{RESULTS}/{{sample}}/shear.h5", sample=SAMPLES),
-        expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=SAMPLES),
-        expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
+        expand(f"{RESULTS}/{{sample}}/shear.h5", sample=RUNS),
+        expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=RUNS),
+        expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=RUNS),
 
 
 rule series_table:

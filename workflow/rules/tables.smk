@@ -1,20 +1,21 @@
 # The reproduction table: every number the paper states beside ours, from the tables
-# of protocol.smk and shapes.smk. A sample not in SAMPLES keeps its rows,
-# with `ours` empty and the reason in the note.
+# of protocol.smk and shapes.smk; ours is the mean over a sample's replicas, with
+# their spread. A sample not in SAMPLES keeps its rows, with `ours` empty and the
+# reason in the note.
 
 
 rule reproduction_table:
     input:
-        series=expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=SAMPLES),
-        snapshots=expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
-        connectivity=expand(f"{RESULTS}/tables/{{sample}}_connectivity.csv", sample=SAMPLES),
-        packing=expand(f"{RESULTS}/{{sample}}/compress.h5", sample=SAMPLES),
+        series=expand(f"{RESULTS}/tables/{{sample}}_series.csv", sample=RUNS),
+        snapshots=expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=RUNS),
+        connectivity=expand(f"{RESULTS}/tables/{{sample}}_connectivity.csv", sample=RUNS),
+        packing=expand(f"{RESULTS}/{{sample}}/compress.h5", sample=RUNS),
         shapes=f"{RESULTS}/tables/shape_statistics.csv",
     output:
         csv=f"{RESULTS}/tables/reproduction.csv",
         markdown=f"{RESULTS}/tables/reproduction.md",
     params:
-        samples=SAMPLES,
+        samples=RUNS,
         study=STUDY,
         # critical state: the mean over the rows with eps_q >= this fraction of the test's largest eps_q
         critical_fraction=0.75,

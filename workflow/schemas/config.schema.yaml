@@ -16,6 +16,14 @@ properties:
     maximum: 9223372036854775807
     default: 1
     description: master random seed (same seed, same results)
+  replicas:
+    type: integer
+    minimum: 1
+    maximum: 1000
+    default: 1
+    description: >-
+      runs of each sample from independent deposits (replica k drawn with seed + k - 1); the series figures
+      and the reproduction table show their mean and spread
   threads:
     type: integer
     minimum: 1

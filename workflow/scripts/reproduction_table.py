@@ -303,6 +303,26 @@ def measure_sample(series, snapshots, connectivity, report, critical_fraction, w
     return values, facts
 
 
+def combine_replicas(measured_runs):
+    """{sample: (values, facts, spreads)} from {run: (values, facts)}: a sample's
+    replicas (runs <sample>-r<k>) averaged key by key, with their standard deviation
+    (None for one replica, or where a replica lacks the value); facts of the first."""
+    grouped = {}
+    for run_name, measured in measured_runs.items():
+        grouped.setdefault(run_name.split("-r")[0], []).append(measured)
+    combined = {}
+    for sample, replicas in grouped.items():
+        values, spreads = {}, {}
+        for key in replicas[0][0]:
+            numbers = [measured[0].get(key) for measured in replicas]
+            known = None not in numbers
+            values[key] = float(np.mean(numbers)) if known else None
+            spreads[key] = float(np.std(numbers, ddof=1)) if known and len(numbers) > 1 else None
+        facts = dict(replicas[0][1], replicas=len(replicas))
+        combined[sample] = (values, facts, spreads)
+    return combined
+
+
 # ---------------------------------------------------------------------------- the table
 
 def deviation(ours, paper, mode):
@@ -316,6 +336,8 @@ def deviation(ours, paper, mode):
 def sample_notes(sample, kind, facts, shapes):
     """The reasons, for one row of a sample that ran, in the order they matter."""
     notes = []
+    if facts["replicas"] > 1 and kind != "library":
+        notes.append(f"mean of {facts['replicas']} replicas")
     if kind in ("critical", "peak", "slope", "start", "sign") and facts["max_epsq"] < PAPER_CRITICAL_EPSQ:
         notes.append(f"short test: eps_q reached {facts['max_epsq']:.3g}, "
                      f"paper's critical state is at eps_q ~ {PAPER_CRITICAL_EPSQ:g}")
@@ -334,12 +356,13 @@ def sample_notes(sample, kind, facts, shapes):
 
 
 def build_rows(measured, shapes):
-    """measured: {sample: (values, facts)} for the samples that ran."""
+    """measured: {sample: (values, facts, spreads)} for the samples that ran."""
     rows = []
     for key, quantity, papers, mode, kind in ROWS:
         for sample, paper in papers.items():
             notes = ["relative deviation"] if mode == "rel" else []
-            ours = None
+            ours = spread = None
+            replicas = 1
             if kind == "library":
                 if shapes is None:
                     notes.append("no shape-library summary given")
@@ -363,8 +386,8 @@ def build_rows(measured, shapes):
             elif sample not in measured:
                 notes.append(MISSING.get(sample, f"{sample} not run"))
             else:
-                values, facts = measured[sample]
-                ours = values.get(key)
+                values, facts, spreads = measured[sample]
+                ours, spread, replicas = values.get(key), spreads.get(key), facts["replicas"]
                 if ours is None and key == "a_prime_s_sign_change" and key in values:
                     notes.append("a'_s does not turn negative within the test")
                 elif ours is None and key not in values:
@@ -375,7 +398,8 @@ def build_rows(measured, shapes):
                     notes.append("the paper states no number")
                 notes += sample_notes(sample, kind, facts, shapes)
             rows.append(dict(quantity=quantity, sample=sample, paper=paper, ours=ours,
-                             deviation=deviation(ours, paper, mode), mode=mode, note="; ".join(notes)))
+                             deviation=deviation(ours, paper, mode), mode=mode, note="; ".join(notes),
+                             spread=spread, replicas=replicas))
     return rows
 
 
@@ -390,10 +414,12 @@ def number(value, digits=4):
 def to_csv(rows, provenance):
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["quantity", "sample", "paper", "ours", "deviation", "note"])
+    writer.writerow(["quantity", "sample", "paper", "ours", "deviation", "note", "spread", "replicas"])
     for row in rows:
-        writer.writerow([row["quantity"], row["sample"]] + ["" if row[key] is None else f"{row[key]:.10g}"
-                                                          for key in ("paper", "ours", "deviation")] + [row["note"]])
+        def cell(key):
+            return "" if row[key] is None else f"{row[key]:.10g}"
+        writer.writerow([row["quantity"], row["sample"]] + [cell(key) for key in ("paper", "ours", "deviation")]
+                        + [row["note"], cell("spread"), row["replicas"]])
     return csv_comment(provenance) + buffer.getvalue()
 
 
@@ -405,7 +431,8 @@ def to_markdown(rows, study, provenance, definitions):
     lines = [f"# Reproduction table: study `{study}`", "",
              "Azéma, Radjai & Saussine (2009), *Quasistatic rheology, force transmission and fabric properties "
              "of a packing of irregular polyhedral particles*, beside this study's results.", "",
-             "| quantity | sample | paper | ours | deviation | note |", "|---|---|---:|---:|---:|---|"]
+             "| quantity | sample | paper | ours | ± s.d. (replicas) | deviation | note |",
+             "|---|---|---:|---:|---:|---:|---|"]
     for row in rows:
         if row["deviation"] is None:
             shown = ""
@@ -414,7 +441,9 @@ def to_markdown(rows, study, provenance, definitions):
         else:
             shown = f"{row['deviation']:+.3g}"
         lines.append("| " + " | ".join(markdown_cell(cell) for cell in (
-            row["quantity"], row["sample"], number(row["paper"]), number(row["ours"]), shown, row["note"])) + " |")
+            row["quantity"], row["sample"], number(row["paper"]), number(row["ours"]),
+            f"{number(row['spread'], 2)} ({row['replicas']})" if row["spread"] is not None else "", shown,
+            row["note"])) + " |")
     lines += ["", "## Definitions", ""] + [f"- {line}" for line in definitions]
     lines += ["", "## Provenance", ""] + [f"- {key}: `{value}`" for key, value in provenance.items()]
     return "\n".join(lines) + "\n"
@@ -424,7 +453,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sample", nargs=5, action="append", default=[],
                         metavar=("NAME", "SERIES_CSV", "SNAPSHOTS_CSV", "CONNECTIVITY_CSV", "COMPRESS_H5"),
-                        help="a sample that ran (S1, S2) and its tables and compressed packing; repeatable")
+                        help="a run (S1, S2, or a replica S1-r2 ...) and its tables and compressed packing; "
+                             "repeatable")
     parser.add_argument("--shapes", help="the shape-library summary, shape_statistics.csv")
     parser.add_argument("--study", required=True, help="the study's name, for the Markdown title")
     parser.add_argument("--critical-fraction", type=float, default=DEFAULT_CRITICAL_FRACTION,
@@ -444,7 +474,7 @@ def main(argv=None):
     if len(set(names)) != len(names):
         raise SystemExit(f"error: --sample: a sample named twice in {names}")
 
-    measured, provenance = {}, {"program": "workflow/scripts/reproduction_table.py", "study": args.study}
+    measured_runs, provenance = {}, {"program": "workflow/scripts/reproduction_table.py", "study": args.study}
     for name, series_path, snapshots_path, connectivity_path, compress_path in args.sample:
         series = read_numeric(series_path, SERIES, "series")
         present = read_table(snapshots_path, SNAPSHOTS, "snapshots").columns
@@ -452,8 +482,8 @@ def main(argv=None):
         snapshots = read_numeric(snapshots_path, SNAPSHOTS + optional, "snapshots")
         connectivity = read_numeric(connectivity_path, CONNECTIVITY, "connectivity")
         report = read_report(compress_path)
-        measured[name] = measure_sample(series, snapshots, connectivity, report, args.critical_fraction,
-                                        args.window)
+        measured_runs[name] = measure_sample(series, snapshots, connectivity, report, args.critical_fraction,
+                                             args.window)
         provenance[f"{name} series"] = f"{series_path} ({provenance_of_csv(series_path).get('program', '?')})"
         provenance[f"{name} snapshots"] = (f"{snapshots_path} "
                                            f"({provenance_of_csv(snapshots_path).get('program', '?')})")
@@ -466,11 +496,12 @@ def main(argv=None):
     provenance["window"] = f"{args.window:g} (half-width in eps_q, psi estimator and peak smoothing)"
     provenance["deviation"] = "ours - paper; (ours - paper)/|paper| where the note says 'relative deviation'"
 
+    measured = combine_replicas(measured_runs)
     rows = build_rows(measured, shapes)
     definitions = [
         f"critical state: the mean over the series rows (and snapshots) with eps_q >= {args.critical_fraction:g} "
         "x the test's largest eps_q; the last snapshot where none lies in that window"]
-    for name, (_, facts) in measured.items():
+    for name, (_, facts) in measured_runs.items():
         definitions.append(f"{name}: largest eps_q {facts['max_epsq']:.3g}, window from eps_q {facts['threshold']:.3g}"
                            f", snapshots used at eps_q {', '.join(f'{e:.3g}' for e in facts['window_snapshots'])}")
     definitions += [

@@ -1,5 +1,7 @@
 """Figures 4, 5 and 7 of the paper from the shear series: q/p, the volumetric strain
-and the coordination number against the shear strain, one curve per sample."""
+and the coordination number against the shear strain, one curve per sample. A
+sample's replicas (runs named <sample>-r<k>) are drawn as their mean with a band of
+one standard deviation, on the eps_q range they all reach."""
 import argparse
 import sys
 from pathlib import Path
@@ -32,10 +34,40 @@ def read_series(path):
     return table
 
 
-def series_figure(samples, quantity, label):
+def replica_statistics(tables, quantity, points=400):
+    """(eps_q, mean, standard deviation) of one quantity over a sample's replicas,
+    each interpolated onto a common eps_q grid; the deviation is None for one replica."""
+    if len(tables) == 1:
+        return tables[0]["epsq"], tables[0][quantity], None
+    top = min(float(np.nanmax(table["epsq"])) for table in tables)
+    bottom = max(float(np.nanmin(table["epsq"])) for table in tables)
+    grid = np.linspace(bottom, top, points)
+    curves = []
+    for table in tables:
+        order = np.argsort(table["epsq"], kind="stable")
+        curves.append(np.interp(grid, table["epsq"][order], table[quantity][order]))
+    curves = np.array(curves)
+    return grid, curves.mean(axis=0), curves.std(axis=0, ddof=1)
+
+
+def group_replicas(runs):
+    """{sample: [its runs' tables]} from {run name: table}, in first-seen order."""
+    samples = {}
+    for run_name, table in runs.items():
+        samples.setdefault(run_name.split("-r")[0], []).append(table)
+    return samples
+
+
+def series_figure(runs, quantity, label):
     figure, axes = plt.subplots(figsize=(4.5, 3.4))
-    for sample, table in samples.items():
-        axes.plot(table["epsq"], table[quantity], linewidth=1.2, **STYLE.get(sample, dict(label=sample)))
+    for sample, tables in group_replicas(runs).items():
+        style = dict(STYLE.get(sample, dict(label=sample)))
+        if len(tables) > 1:
+            style["label"] += f", mean of {len(tables)} $\\pm$ s.d."
+        epsq, mean, spread = replica_statistics(tables, quantity)
+        axes.plot(epsq, mean, linewidth=1.2, **style)
+        if spread is not None:
+            axes.fill_between(epsq, mean - spread, mean + spread, color=style.get("color"), alpha=0.25, linewidth=0)
     axes.set_xlabel(r"$\varepsilon_q$")
     axes.set_ylabel(label)
     axes.legend(fontsize=8)
@@ -46,7 +78,7 @@ def series_figure(samples, quantity, label):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SHEAR_H5"), required=True,
-                        help="a sample's name (S1, S2) and its shear file; repeatable")
+                        help="a run's name (S1, S2, or a replica S1-r2 ...) and its shear file; repeatable")
     parser.add_argument("--figure", choices=sorted(FIGURES), required=True)
     parser.add_argument("--dpi", type=int, default=200)
     parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
