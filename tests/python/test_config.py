@@ -38,11 +38,14 @@ def test_stock_configs_are_valid(name):
 
 
 def test_every_schema_key_has_type_range_and_description():
+    from config_check import resolve
+
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
 
     def walk(node, path):
         for key, child in node.get("properties", {}).items():
             where = f"{path}.{key}".lstrip(".")
+            child = resolve(schema, child)  # a key validated as another ("$ref") has that key's type and range
             assert "type" in child and "description" in child, where
             if child["type"] == "object":
                 assert child.get("additionalProperties") is False, where

@@ -6,7 +6,7 @@ import shlex
 import sys
 
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
-from config_check import check_config  # noqa: E402
+from config_check import check_config, preset_physics, scaled_size  # noqa: E402
 
 from snakemake.utils import validate  # noqa: E402
 
@@ -14,7 +14,12 @@ from snakemake.utils import validate  # noqa: E402
 # snakemake's validate then fills the defaults the schema declares
 SCHEMA = str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
 check_config(config, SCHEMA)
+# the physics keys the config writes itself, which win over physics_preset's
+EXPLICIT_PHYSICS = dict(config.get("physics", {}))
 validate(config, SCHEMA)
+# the physics each preset gives this study; the study runs the one physics_preset names
+PRESET_PHYSICS = preset_physics(config, EXPLICIT_PHYSICS)
+config["physics"] = PRESET_PHYSICS[config["physics_preset"]]
 
 STUDY = config["study"]
 RESULTS = f"results/{STUDY}"
@@ -51,15 +56,17 @@ def shapes_source_flags(wildcards):
     )
 
 
-def physics_flags(wildcards):
-    physics = config["physics"]
+def physics_flags(physics):
+    """The program's flags for a physics dict (the config's, or a trade-study variant's)."""
+    # the skin is in smallest radii in the config, in metres for the program
+    margin = physics["margin"] * min(config["deposit"]["diameters"]) / 2
     return (
         f"--friction {physics['friction']} --wall-friction {physics['wall_friction']}"
         f" --restitution {physics['restitution']} --dt {physics['dt']} --theta {physics['theta']}"
         f" --tolerance {physics['tolerance']} --max-sweeps {physics['max_sweeps']}"
         f" --gravity {physics['gravity']} --confining {physics['confining']}"
         f" --face-points {physics['face_points']} --feature-tolerance {physics['feature_tolerance']}"
-        f" --wall-speed-limit {physics['wall_speed_limit']}"
+        f" --wall-speed-limit {physics['wall_speed_limit']} --margin {margin}"
     )
 
 
@@ -68,13 +75,16 @@ def deposit_shapes(wildcards):
     return [f"{RESULTS}/shapes.h5"] if wildcards.sample in POLYHEDRON_SAMPLES else []
 
 
-def deposit_flags(wildcards):
+def deposit_flags(wildcards, particles=None, seed=None):
+    """The deposit's flags; particles and seed, when given, replace the sample's."""
     deposit = config["deposit"]
     sample = config["samples"][wildcards.sample]
+    particles = sample["particles"] if particles is None else particles
+    seed = config["seed"] if seed is None else seed
     initial = sample.get("initial_solid_fraction", deposit["initial_solid_fraction"])
     shapes = "".join(f" --shapes {shlex.quote(path)}" for path in deposit_shapes(wildcards))
     return (
-        f"--particles {sample['particles']} --seed {config['seed']}{shapes}"
+        f"--particles {particles} --seed {seed}{shapes}"
         f" --diameters {' '.join(map(str, deposit['diameters']))}"
         f" --fractions {' '.join(map(str, deposit['fractions']))}"
         f" --density {deposit['density']} --initial-solid-fraction {initial}"
@@ -83,18 +93,21 @@ def deposit_flags(wildcards):
     )
 
 
-def compress_flags(wildcards):
+def compress_flags(wildcards, physics=None):
+    """The compression's flags; physics, when given, replaces the config's."""
     compress = config["compress"]
-    return physics_flags(wildcards) + (
+    return physics_flags(physics or config["physics"]) + (
         f" --kinetic-tolerance {compress['kinetic_tolerance']}"
         f" --stress-tolerance {compress['stress_tolerance']}"
         f" --quiet-time {compress['quiet_time']} --max-time {compress['max_time']}"
     )
 
 
-def shear_flags(wildcards):
-    shear = config["shear"]
-    return physics_flags(wildcards) + (
+def shear_flags(wildcards, physics=None, shear=None):
+    """The shear's flags; physics, when given, replaces the config's, and the keys of
+    shear, when given, replace those of the config's shear section."""
+    shear = {**config["shear"], **(shear or {})}
+    return physics_flags(physics or config["physics"]) + (
         f" --velocity {shear['velocity']} --max-strain {shear['max_strain']}"
         f" --snapshots {' '.join(map(str, shear['snapshots']))}"
         f" --series-every {shear['series_every']} --checkpoint-every {shear['checkpoint_every']}"

@@ -268,6 +268,21 @@ properties:
         description: >-
           polyhedra, a vertex within this fraction of the hull's size of its support plane belongs to the
           contact feature (when two faces count as parallel, an edge as lying on a face)
+      margin:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.3
+        description: >-
+          broad-phase skin (Verlet margin) in units of the smallest particle radius: pairs within the alert
+          distance plus this skin are kept, so the pair search need not run every step
+  physics_preset:
+    type: string
+    enum: [fast, balanced, accurate]
+    default: balanced
+    description: >-
+      numerical settings of the study: the physics keys of tradeoff.presets.<name> laid over the schema's
+      defaults; a key written under physics wins over the preset
   compress:
     type: object
     additionalProperties: false
@@ -351,4 +366,151 @@ properties:
         maximum: 100
         default: 12
         description: number of grains shown in figure 2
+  tradeoff:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >-
+      the speed/accuracy study (DESIGN 6): small S1 and S2 samples run deposit, compression and shear at
+      each knob value, one knob at a time around the study's physics, against a reference at the most
+      accurate settings over several seeds
+    properties:
+      enabled:
+        type: boolean
+        default: false
+        description: run the trade study as part of the whole study (rule all)
+      particles:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: sample size of the trade study's runs, per sample (the particles knob scales it)
+        properties:
+          S1:
+            type: integer
+            minimum: 10
+            maximum: 10000000
+            default: 200
+            description: polyhedra in a trade-study S1 run
+          S2:
+            type: integer
+            minimum: 10
+            maximum: 10000000
+            default: 400
+            description: spheres in a trade-study S2 run
+      max_strain:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.9
+        default: 0.05
+        description: vertical strain dH/H0 at which each trade-study shear stops (one snapshot there)
+      series_every:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 1
+        description: steps between two series rows (1, so that the largest dt still gives rows to average)
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0, maximum: 9223372036854775807}
+        minItems: 2
+        uniqueItems: true
+        default: [1, 2]
+        description: >-
+          deposit seeds of the reference and of the particles knob (at least 2, so that an error below the
+          spread over seeds is reported as such); the other knobs run on the first seed
+      reference:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: the most accurate physics, laid over the study's; errors are measured against its mean over seeds
+        properties:
+          dt:
+            $ref: "#/properties/physics/properties/dt"
+            default: 5.0e-5
+            description: time step of the reference (s)
+          tolerance:
+            $ref: "#/properties/physics/properties/tolerance"
+            default: 1.0e-6
+            description: NLGS tolerance of the reference
+          max_sweeps:
+            $ref: "#/properties/physics/properties/max_sweeps"
+            default: 100000
+            description: NLGS sweep cap of the reference
+      knobs:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: the values of each knob, swept one at a time around the study's physics (an empty list skips the knob)
+        properties:
+          dt:
+            type: array
+            items: {$ref: "#/properties/physics/properties/dt"}
+            default: [5.0e-5, 1.0e-4, 2.0e-4, 5.0e-4, 1.0e-3, 2.0e-3]
+            description: time steps (s)
+          tolerance:
+            type: array
+            items: {$ref: "#/properties/physics/properties/tolerance"}
+            default: [1.0e-2, 1.0e-3, 1.666e-4, 1.0e-5, 1.0e-6]
+            description: NLGS tolerances
+          max_sweeps:
+            type: array
+            items: {$ref: "#/properties/physics/properties/max_sweeps"}
+            default: [10, 30, 100, 300, 1000]
+            description: NLGS sweep caps
+          theta:
+            type: array
+            items: {$ref: "#/properties/physics/properties/theta"}
+            default: [0.5, 0.75, 1.0]
+            description: theta of the Moreau-Jean scheme
+          face_points:
+            type: array
+            items: {$ref: "#/properties/physics/properties/face_points"}
+            default: [1, 3, 4, 0]
+            description: points per face contact (S1 only; spheres have none)
+          margin:
+            type: array
+            items: {$ref: "#/properties/physics/properties/margin"}
+            default: [0.05, 0.1, 0.3, 1.0]
+            description: broad-phase skins, in smallest radii
+          velocity:
+            type: array
+            items: {$ref: "#/properties/shear/properties/velocity"}
+            default: [0.025, 0.05, 0.1, 0.2, 0.4]
+            description: top-wall speeds (m/s), i.e. inertial numbers
+          particles:
+            type: array
+            items: {type: number, exclusiveMinimum: 0, maximum: 1000}
+            default: [0.25, 0.5, 1, 2]
+            description: sample sizes as factors of tradeoff.particles.<sample>, each run on every seed
+      presets:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: named numerical settings (physics overrides), measured as variants of the trade study and chosen for the whole study by physics_preset
+        properties:
+          fast:
+            type: object
+            additionalProperties: false
+            default: {dt: 5.0e-4, tolerance: 1.0e-3, max_sweeps: 200}
+            description: coarser step and looser solver, for quick looks
+            # the numerical keys a preset may set, each validated as its physics key
+            properties: &preset_keys
+              dt: {$ref: "#/properties/physics/properties/dt", description: "physics.dt of the preset"}
+              theta: {$ref: "#/properties/physics/properties/theta", description: "physics.theta of the preset"}
+              tolerance: {$ref: "#/properties/physics/properties/tolerance", description: "physics.tolerance of the preset"}
+              max_sweeps: {$ref: "#/properties/physics/properties/max_sweeps", description: "physics.max_sweeps of the preset"}
+              face_points: {$ref: "#/properties/physics/properties/face_points", description: "physics.face_points of the preset"}
+              margin: {$ref: "#/properties/physics/properties/margin", description: "physics.margin of the preset"}
+          balanced:
+            type: object
+            additionalProperties: false
+            default: {}
+            description: "the default physics (empty: the schema's defaults)"
+            properties: *preset_keys
+          accurate:
+            type: object
+            additionalProperties: false
+            default: {dt: 1.0e-4, tolerance: 1.0e-5, max_sweeps: 5000}
+            description: finer step and tighter solver
+            properties: *preset_keys
 required: [study]

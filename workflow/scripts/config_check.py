@@ -13,6 +13,18 @@ class ConfigError(ValueError):
     pass
 
 
+def resolve(schema, node):
+    """A schema node with its local "$ref" (a "#/..." pointer into the same schema)
+    followed; the node's own description, when it has one, kept over the target's."""
+    reference = node.get("$ref")
+    if reference is None:
+        return node
+    target = schema
+    for key in reference.removeprefix("#/").split("/"):
+        target = target[key]
+    return {**target, **{key: value for key, value in node.items() if key != "$ref"}}
+
+
 def _schema_at(schema, path):
     node = schema
     for key in path:
@@ -20,6 +32,7 @@ def _schema_at(schema, path):
             node = node.get("items", {})
         else:
             node = node.get("properties", {}).get(key, {})
+        node = resolve(schema, node)
     return node
 
 
@@ -53,6 +66,7 @@ def _describe(error, schema):
         "maxItems": f"must have at most {limit} items",
         "pattern": f"must match {limit}",
         "minLength": f"must have at least {limit} characters",
+        "uniqueItems": "must not repeat a value",
     }
     rule_text = messages.get(rule, error.message)
     return f"{key} = {value!r}: {rule_text}{about}"
@@ -97,13 +111,43 @@ def _cross_checks(config):
     return problems
 
 
+def _tradeoff_checks(tradeoff, schema):
+    """Every sample size the particles knob asks for must be one the deposit accepts
+    (the sizes and factors the config leaves out are the schema's defaults)."""
+    about = schema["properties"]["tradeoff"]["properties"]
+    factors = tradeoff.get("knobs", {}).get("particles", about["knobs"]["properties"]["particles"]["default"])
+    sizes = {name: node["default"] for name, node in about["particles"]["properties"].items()}
+    sizes.update(tradeoff.get("particles", {}))
+    problems = []
+    for name, base in sizes.items():
+        for factor in factors:
+            if scaled_size(base, factor) < 10:
+                problems.append(f"tradeoff.knobs.particles: {factor} x tradeoff.particles.{name} = {base} gives "
+                                f"{scaled_size(base, factor)} particles; at least 10")
+    return problems
+
+
+def scaled_size(base, factor):
+    """The sample size of a particles-knob run: the factor times the trade study's size."""
+    return int(round(base * factor))
+
+
+def preset_physics(config, explicit_physics):
+    """{preset name: the physics a study gets with physics_preset: NAME}. config is
+    validated (its physics holds the schema's defaults and the config's own keys);
+    the preset is laid over the defaults and the keys the config wrote under physics
+    (explicit_physics, read before validation) win over the preset."""
+    base = config["physics"]
+    return {name: {**base, **preset, **explicit_physics} for name, preset in config["tradeoff"]["presets"].items()}
+
+
 def config_problems(config, schema_path):
     with open(schema_path) as handle:
         schema = yaml.safe_load(handle)
     validator = jsonschema.Draft7Validator(schema)
     problems = [_describe(e, schema) for e in sorted(validator.iter_errors(config), key=lambda e: list(e.path))]
     if not problems:
-        problems = _cross_checks(config)
+        problems = _cross_checks(config) + _tradeoff_checks(config.get("tradeoff", {}), schema)
     return problems
 
 
