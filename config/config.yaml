@@ -16,3 +16,25 @@ shear:
 figures:
   dpi: 200
   gallery_shapes: 12
+# a small trade study (DESIGN 6): 100 polyhedra, 200 spheres, 2 % strain, three
+# values of each knob around the default physics
+tradeoff:
+  enabled: true
+  particles:
+    S1: 100
+    S2: 200
+  max_strain: 0.02
+  seeds: [1, 2]
+  reference:
+    dt: 5.0e-5
+    tolerance: 1.0e-6
+    max_sweeps: 100000
+  knobs:
+    dt: [1.0e-4, 5.0e-4, 1.0e-3]
+    tolerance: [1.0e-2, 1.0e-3, 1.0e-5]
+    max_sweeps: [30, 100, 300]
+    theta: [0.75, 1.0]
+    face_points: [1, 4, 0]
+    margin: [0.1, 1.0]
+    velocity: [0.05, 0.2]
+    particles: [0.5, 2]

@@ -29,7 +29,7 @@ def test_bad_config_stops_with_its_message(tmp_path, config, message):
     assert "rule shapes" not in result.stdout
 
 
-@pytest.mark.parametrize("name", ["smoke", "config", "paper"])
+@pytest.mark.parametrize("name", ["smoke", "config", "paper", "tradeoff"])
 def test_stock_configs_are_valid(name):
     from config_check import config_problems
 

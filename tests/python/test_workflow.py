@@ -23,6 +23,6 @@ def test_partial_target_builds_only_what_it_needs():
 
 
 def test_dry_run_of_each_stock_config_is_clean():
-    for name in ("smoke", "config", "paper"):
+    for name in ("smoke", "config", "paper", "tradeoff"):
         result = run_snakemake("-n", "--configfile", f"config/{name}.yaml")
         assert result.returncode == 0, result.stderr

@@ -1,0 +1,227 @@
+"""The trade study: its table on synthetic runs with known answers, its Pareto figure,
+the physics presets and the schema's checks of the tradeoff section."""
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from conftest import ROOT, run_snakemake
+from snakemake.utils import validate
+
+import pareto_figure
+import tradeoff_table
+from config_check import check_config, config_problems, preset_physics
+from tradeoff_runs import TradeoffRuns
+
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+HEADER = "# polyshear 0.1.0 (git abc)\n# seed: 3\n"
+
+
+def series_table(critical_q_over_p, rows=41, steps_per_row=1):
+    """q/p rises linearly to 2 x its critical value at eps_q = 0.01, then sits on the
+    critical value from eps_q = 0.02 on (the last quarter of the test, to 0.04); the
+    internal stress exceeds the walls' by 2 % of p along z."""
+    epsq = np.linspace(0, 0.04, rows)
+    q_over_p = np.where(epsq <= 0.01, 200 * critical_q_over_p * epsq,
+                        np.where(epsq < 0.02, 2 * critical_q_over_p, critical_q_over_p))
+    p = np.full(rows, 1e4)
+    return pd.DataFrame({
+        "step": np.arange(rows) * steps_per_row, "epsq": epsq, "epsp": -0.1 * epsq, "p": p, "q_over_p": q_over_p,
+        "z": np.linspace(4.0, 3.5, rows), "sweeps": np.r_[np.full(rows - 10, 7), np.full(10, 50)],
+        "sxx": p, "syy": p, "szz": 1.02 * p, "wall_sxx": p, "wall_syy": p, "wall_szz": p})
+
+
+def snapshots_table(a):
+    return pd.DataFrame({"snapshot": [0], "epsq": [0.04], "a": [a], "a_n": [0.2], "a_t": [0.05]})
+
+
+def shear_file(path, gaps, diameters):
+    with h5py.File(path, "w") as handle:
+        handle.attrs["polyshear_kind"] = "shear"
+        handle.create_group("provenance").attrs["git_commit"] = "abc"
+        handle.create_group("snapshots").attrs["count"] = 1
+        handle["snapshots/000/contacts/gap"] = np.asarray(gaps, dtype=float)
+        handle["snapshots/000/particles/diameter"] = np.asarray(diameters, dtype=float)
+    return path
+
+
+def packing_file(path, steps):
+    with h5py.File(path, "w") as handle:
+        handle.attrs["polyshear_kind"] = "packing"
+        handle.create_group("stage").attrs["steps"] = steps
+    return path
+
+
+def benchmark(path, seconds):
+    path.write_text(f"s\th:m:s\tmax_rss\n{seconds}\t0:00:{seconds}\t10.0\n")
+    return path
+
+
+def run_arguments(tmp_path, name, sample, knob, value, seed, critical_q_over_p, a=0.1,
+                  gaps=(0.0, -0.001, -0.003), compress_s=3.0, shear_s=1.0):
+    """The --run arguments of one synthetic run: 10 particles of d = 0.1, compression 960 steps."""
+    folder = tmp_path / name
+    folder.mkdir()
+    series = folder / "series.csv"
+    series.write_text(HEADER + series_table(critical_q_over_p).to_csv(index=False))
+    snapshots = folder / "snapshots.csv"
+    snapshots.write_text(HEADER + snapshots_table(a).to_csv(index=False))
+    return ["--run", sample, knob, value, seed, series, snapshots,
+            shear_file(folder / "shear.h5", gaps, np.full(10, 0.1)), packing_file(folder / "compress.h5", 960),
+            benchmark(folder / "compress.tsv", compress_s), benchmark(folder / "shear.tsv", shear_s)]
+
+
+def build_table(tmp_path, *runs):
+    arguments = [str(argument) for run in runs for argument in run]
+    tradeoff_table.main(arguments + ["--study", "t", "--csv", str(tmp_path / "tradeoff.csv"),
+                                     "--markdown", str(tmp_path / "tradeoff.md")])
+    return pd.read_csv(tmp_path / "tradeoff.csv", comment="#", keep_default_na=False)
+
+
+def reference_and_variants(tmp_path):
+    """Reference q/p 0.30 and 0.32 (mean 0.31, spread 0.01414); a dt run at 0.32
+    (error 0.01, within the spread) and a fast preset at 0.40 (error 0.09)."""
+    return build_table(
+        tmp_path,
+        run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30, a=0.10),
+        run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32, a=0.12),
+        run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1, 0.32, a=0.11, compress_s=1.5, shear_s=0.5),
+        run_arguments(tmp_path, "fast", "S2", "preset", "fast", 1, 0.40, a=0.2, gaps=(-0.02,)))
+
+
+def test_table_errors_against_the_reference_mean(tmp_path):
+    table = reference_and_variants(tmp_path).set_index("knob")
+    assert table.loc["dt", "critical_q_over_p"] == pytest.approx(0.32)
+    assert table.loc["dt", "critical_q_over_p_error"] == pytest.approx(0.01)
+    assert table.loc["preset", "critical_q_over_p_error"] == pytest.approx(0.09)
+    assert table.loc["dt", "critical_q_over_p_noise"] == pytest.approx(0.02 / np.sqrt(2))
+    assert table.loc["dt", "peak_q_over_p"] == pytest.approx(0.64)
+    assert table.loc["dt", "a_error"] == pytest.approx(0.0)
+    assert table.loc["preset", "a_error"] == pytest.approx(0.09)
+
+
+def test_below_noise_flag(tmp_path):
+    table = reference_and_variants(tmp_path).set_index("knob")
+    assert table.loc["dt", "critical_q_over_p_below_noise"] == "yes"
+    assert table.loc["preset", "critical_q_over_p_below_noise"] == "no"
+    # z, eps_p and the stress balance are the same in every run: zero error, zero spread, below noise
+    assert table.loc["preset", "z_end_error"] == pytest.approx(0.0)
+    assert table.loc["preset", "z_end_below_noise"] == "yes"
+
+
+def test_table_cost_overlaps_and_stress_mismatch(tmp_path):
+    table = reference_and_variants(tmp_path).set_index("knob")
+    dt = table.loc["dt"]
+    assert dt["wall_s"] == pytest.approx(2.0)
+    # 10 particles x (960 compression + 40 shear steps) over 2 s
+    assert dt["particle_steps_per_s"] == pytest.approx(5000)
+    assert dt["median_sweeps"] == 7
+    # overlaps 0, 1 and 3 mm over d = 0.1 m
+    assert dt["mean_overlap_over_d"] == pytest.approx(0.04 / 3)
+    assert dt["max_overlap_over_d"] == pytest.approx(0.03)
+    assert table.loc["preset", "max_overlap_over_d"] == pytest.approx(0.2)
+    assert dt["stress_mismatch"] == pytest.approx(0.02)
+    assert dt["z_end"] == pytest.approx(3.5)
+    assert dt["epsp_end"] == pytest.approx(-0.004)
+    markdown = (tmp_path / "tradeoff.md").read_text()
+    assert "| S2 | dt | 0.001 | 1 |" in markdown and "(+0.01 ~)" in markdown and "(+0.09)" in markdown
+
+
+def test_table_needs_two_reference_seeds(tmp_path):
+    with pytest.raises(SystemExit, match="sample S2: 1 reference run"):
+        build_table(tmp_path, run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30),
+                    run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1, 0.32))
+
+
+def test_table_names_a_missing_column(tmp_path):
+    arguments = run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30)
+    series = arguments[5]
+    series.write_text(HEADER + series_table(0.3).drop(columns="sweeps").to_csv(index=False))
+    with pytest.raises(SystemExit, match=r"series.csv: missing columns \['sweeps'\]"):
+        build_table(tmp_path, arguments, run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32))
+
+
+def test_pareto_figure_writes_png_and_pdf(tmp_path):
+    reference_and_variants(tmp_path)
+    png, pdf = tmp_path / "pareto.png", tmp_path / "pareto.pdf"
+    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "60", "--output", str(png), "--output", str(pdf)])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+
+
+def resolved_presets(config):
+    """The physics of each preset, as common.smk resolves them (config is filled in place)."""
+    check_config(config, SCHEMA)
+    explicit = dict(config.get("physics", {}))
+    validate(config, str(SCHEMA))
+    return preset_physics(config, explicit)
+
+
+def test_preset_lays_over_defaults_and_explicit_keys_win():
+    presets = resolved_presets({"study": "t", "physics_preset": "fast", "physics": {"dt": 1.0e-3}})
+    fast = presets["fast"]
+    assert fast["dt"] == 1.0e-3  # written under physics: wins over the preset's 5e-4
+    assert fast["tolerance"] == 1.0e-3 and fast["max_sweeps"] == 200  # the preset's
+    assert fast["friction"] == 0.5  # the schema's default
+    assert presets["balanced"]["tolerance"] == 1.666e-4 and presets["balanced"]["dt"] == 1.0e-3
+
+
+def test_preset_reaches_the_programs_flags(tmp_path):
+    path = tmp_path / "preset.yaml"
+    path.write_text(yaml.safe_dump({"study": "pytest-preset", "physics_preset": "accurate",
+                                    "physics": {"max_sweeps": 777}}))
+    result = run_snakemake("-n", "-p", "results/pytest-preset/S2/compress.h5", "--configfile", path)
+    assert result.returncode == 0, result.stderr
+    command = next(line for line in result.stdout.splitlines() if " compress -i " in line)
+    assert "--dt 0.0001 " in command and "--tolerance 1e-05 " in command and "--max-sweeps 777 " in command
+
+
+BAD_TRADEOFF = [
+    ({"tradeoff": {"knobs": {"dt": [-1.0e-4]}}}, "tradeoff.knobs.dt.0 = -0.0001: must be > 0 (time step in s"),
+    ({"tradeoff": {"knobs": {"face_points": [2]}}}, "tradeoff.knobs.face_points.0 = 2: must be one of [0, 1, 3, 4]"),
+    ({"tradeoff": {"seeds": [1]}}, "tradeoff.seeds = [1]: must have at least 2 items"),
+    ({"tradeoff": {"seeds": [3, 3]}}, "tradeoff.seeds = [3, 3]: must not repeat a value"),
+    ({"tradeoff": {"reference": {"tolerance": 2}}}, "tradeoff.reference.tolerance = 2: must be <= 1"),
+    ({"tradeoff": {"presets": {"fast": {"friction": 0.1}}}},
+     "unknown key 'friction' in 'tradeoff.presets.fast'; allowed keys: dt, face_points, margin"),
+    ({"tradeoff": {"particles": {"S1": 40}, "knobs": {"particles": [0.1]}}},
+     "tradeoff.knobs.particles: 0.1 x tradeoff.particles.S1 = 40 gives 4 particles; at least 10"),
+    ({"physics_preset": "quick"}, "physics_preset = 'quick': must be one of ['fast', 'balanced', 'accurate']"),
+]
+
+
+@pytest.mark.parametrize("config,message", BAD_TRADEOFF, ids=[m.split(":")[0][:40] for _, m in BAD_TRADEOFF])
+def test_schema_rejects_bad_tradeoff_values(config, message):
+    problems = config_problems({"study": "t", **config}, SCHEMA)
+    assert any(message in problem for problem in problems), problems
+
+
+def test_bad_tradeoff_value_stops_the_workflow(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"study": "t", "tradeoff": {"max_strain": 0}}))
+    result = run_snakemake("-n", "--configfile", path)
+    assert result.returncode != 0
+    assert "tradeoff.max_strain = 0: must be > 0" in result.stdout + result.stderr
+
+
+def test_runs_share_settings_and_skip_what_a_sample_lacks():
+    config = {"study": "t", "tradeoff": {"seeds": [4, 5], "particles": {"S1": 40, "S2": 80},
+                                         "knobs": {"dt": [2.0e-4, 1.0e-3], "face_points": [1], "particles": [0.5],
+                                                   "tolerance": [], "max_sweeps": [], "theta": [], "margin": [],
+                                                   "velocity": []}}}
+    presets = resolved_presets(config)
+    runs = TradeoffRuns(config, presets, ["S1", "S2"], ["S1"])
+    by_sample = {sample: [(row["knob"], row["value"], row["seed"], row["run"]) for row in runs.rows
+                          if row["sample"] == sample] for sample in ("S1", "S2")}
+    # dt at its default value and the balanced preset read the default run
+    assert ("dt", 2.0e-4, 4, "default") in by_sample["S2"] and ("preset", "balanced", 4, "default") in by_sample["S2"]
+    assert ("dt", 1.0e-3, 4, "dt=0.001") in by_sample["S2"]
+    assert ("preset", "fast", 4, "dt=0.0005_max_sweeps=200_tolerance=0.001") in by_sample["S2"]
+    # face points: polyhedra only; particles: every seed, at half the size
+    assert [row for row in by_sample["S2"] if row[0] == "face_points"] == []
+    assert ("face_points", 1, 4, "face_points=1") in by_sample["S1"]
+    assert [row for row in by_sample["S1"] if row[0] == "particles"] == [
+        ("particles", 20, 4, "particles=20"), ("particles", 20, 5, "particles=20")]
+    assert [row[2] for row in by_sample["S1"] if row[0] == "reference"] == [4, 5]
+    assert runs.physics("S1", "dt=0.001")["dt"] == 1.0e-3 and runs.particles("S1", "particles=20") == 20
+    assert runs.shear("S2", "default") == dict(velocity=0.1, max_strain=0.05, snapshots=[0.05], series_every=1)

@@ -1,0 +1,82 @@
+"""The runs of the speed/accuracy trade study and the rows of its table, from a
+validated config: each knob value of each sample, one knob at a time around the
+study's settings, the reference on every seed and each physics preset.
+
+A run is named by the settings it changes (sorted), so that two rows with the same
+settings (a knob at its default value, the balanced preset) share one run."""
+from config_check import scaled_size
+
+REFERENCE = "reference"
+PRESET = "preset"
+# knobs a sphere sample does not have
+POLYHEDRON_KNOBS = ["face_points"]
+
+
+def run_name(changes):
+    return "_".join(f"{key}={value}" for key, value in sorted(changes.items())) or "default"
+
+
+class TradeoffRuns:
+    def __init__(self, config, preset_physics, samples, polyhedron_samples):
+        """preset_physics: {preset: its whole physics}, as config_check.preset_physics gives."""
+        self.config, self.tradeoff = config, config["tradeoff"]
+        self.preset_physics = preset_physics
+        self.polyhedron_samples = polyhedron_samples
+        self.rows = [row for sample in samples for row in self._sample_rows(sample)]
+        self._changes = {(row["sample"], row["run"]): row["changes"] for row in self.rows}
+
+    def default(self, sample):
+        """The settings every variant of a sample changes: the study's physics and wall
+        speed at the trade study's sample size."""
+        return {**self.config["physics"], "velocity": self.config["shear"]["velocity"],
+                "particles": self.tradeoff["particles"][sample]}
+
+    def _row(self, sample, knob, value, seed, settings):
+        default = self.default(sample)
+        changes = {key: settings[key] for key in default if settings[key] != default[key]}
+        return dict(sample=sample, knob=knob, value=value, seed=seed, run=run_name(changes), changes=changes)
+
+    def _sample_rows(self, sample):
+        """The reference on every seed, each knob value (the particles knob on every
+        seed, the others on the first), each preset on the first seed."""
+        default, seeds = self.default(sample), self.tradeoff["seeds"]
+        rows = [self._row(sample, REFERENCE, "", seed, {**default, **self.tradeoff["reference"]}) for seed in seeds]
+        for knob, values in self.tradeoff["knobs"].items():
+            if knob in POLYHEDRON_KNOBS and sample not in self.polyhedron_samples:
+                continue
+            for value in values:
+                if knob == "particles":
+                    size = scaled_size(default["particles"], value)
+                    rows += [self._row(sample, knob, size, seed, {**default, knob: size}) for seed in seeds]
+                else:
+                    rows.append(self._row(sample, knob, value, seeds[0], {**default, knob: value}))
+        for name, physics in self.preset_physics.items():
+            rows.append(self._row(sample, PRESET, name, seeds[0], {**default, **physics}))
+        return rows
+
+    def run_names(self):
+        return sorted({row["run"] for row in self.rows})
+
+    def settings(self, sample, run):
+        return {**self.default(sample), **self._changes[(sample, run)]}
+
+    def physics(self, sample, run):
+        settings = self.settings(sample, run)
+        return {key: settings[key] for key in self.config["physics"]}
+
+    def shear(self, sample, run):
+        """A run's shear keys: its wall speed, and the trade study's strain and series."""
+        strain = self.tradeoff["max_strain"]
+        return dict(velocity=self.settings(sample, run)["velocity"], max_strain=strain, snapshots=[strain],
+                    series_every=self.tradeoff["series_every"])
+
+    def particles(self, sample, run):
+        return self.settings(sample, run)["particles"]
+
+    def files(self, pattern):
+        """pattern formatted for each row of the table, in row order."""
+        return [pattern.format(**row) for row in self.rows]
+
+    def identities(self):
+        """[sample, knob, value, seed] of each row, in row order."""
+        return [[row["sample"], row["knob"], row["value"], row["seed"]] for row in self.rows]

@@ -1,0 +1,242 @@
+"""The speed/accuracy trade study's table (DESIGN §6): one row per run, its cost and
+its metrics, and each metric's error against the mean of the reference runs.
+
+Inputs, per run (`--run SAMPLE KNOB VALUE SEED SERIES SNAPSHOTS SHEAR_H5 COMPRESS_H5
+COMPRESS_TSV SHEAR_TSV`, repeatable): the series table of `polyshear export --series`,
+the snapshot table of `polyshear analyze`, the shear file (its last snapshot's contact
+gaps and particle sizes), the compressed packing (/stage@steps) and the Snakemake
+benchmarks of the compression and of the shear. KNOB `reference` marks the reference
+runs (one per seed, at least two per sample); every other row is measured against the
+mean of its sample's reference rows.
+
+Definitions: DEFINITIONS below (also written into the Markdown table)."""
+import argparse
+import csv
+import io
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outputs import (csv_comment, open_polyshear_h5, provenance_of_csv, provenance_of_h5, run,  # noqa: E402
+                     snapshot_index, write_text)
+from reproduction_table import read_numeric  # noqa: E402
+
+SERIES = ["step", "epsq", "epsp", "p", "q_over_p", "z", "sweeps", "sxx", "syy", "szz", "wall_sxx", "wall_syy",
+          "wall_szz"]
+SNAPSHOTS = ["snapshot", "a", "a_n", "a_t"]
+REFERENCE = "reference"
+DEFAULT_CRITICAL_FRACTION = 0.75
+# a constant, not the docstring: under Snakemake's script directive the module has none
+DEFINITIONS = """\
+  cost            wall_s: wall seconds of compression + shear (the benchmarks' `s`);
+                  particle_steps_per_s: particles x (compression + shear steps) / wall_s;
+                  median_sweeps: the median NLGS sweeps per step of the shear series.
+  critical state  the series rows whose eps_q >= F * the run's largest eps_q
+                  (F = --critical-fraction, default 0.75).
+  peak_q_over_p   the largest q/p of the series; critical_q_over_p its mean over the
+                  critical state; z_end, epsp_end: the last series row.
+  a, a_n, a_t     the last snapshot's row of the snapshot table.
+  overlaps        overlap = max(0, -gap) at every contact point of the last snapshot
+                  (walls included), over the mean particle diameter of that snapshot:
+                  mean_overlap_over_d (mean over the points), max_overlap_over_d.
+  stress_mismatch the mean over the critical state of max_i |s_ii - wall_s_ii| / p:
+                  how far the internal stress is from the walls' (i = x, y, z).
+  error           metric - the mean of the sample's reference runs; noise: the
+                  sample standard deviation of the metric over the reference runs;
+                  below_noise: |error| <= noise (the error cannot be told from the
+                  spread over seeds)."""
+# the metrics, in table order (DEFINITIONS says what each is)
+METRICS = ["peak_q_over_p", "critical_q_over_p", "z_end", "epsp_end", "a", "a_n", "a_t", "mean_overlap_over_d",
+           "max_overlap_over_d", "stress_mismatch"]
+COST = ["wall_s", "compress_s", "shear_s", "particles", "particle_steps_per_s", "median_sweeps"]
+
+
+# ---------------------------------------------------------------------------- reading
+
+def read_wall_seconds(path):
+    """The wall seconds of a Snakemake benchmark file (its first row's `s`)."""
+    if not Path(path).is_file():
+        raise SystemExit(f"error: {path}: no such file")
+    table = pd.read_csv(path, sep="\t")
+    if "s" not in table.columns or table.empty:
+        raise SystemExit(f"error: {path}: not a Snakemake benchmark (no 's' column or no row)")
+    return float(table["s"].iloc[0])
+
+
+def read_compress_steps(path):
+    with open_polyshear_h5(path, "packing") as handle:
+        stage = handle.get("stage")
+        if stage is None or "steps" not in stage.attrs:
+            raise SystemExit(f"error: {path}: no /stage@steps")
+        return int(stage.attrs["steps"])
+
+
+def read_last_snapshot(path):
+    """The contact gaps (m) and particle diameters (m) of a shear file's last snapshot."""
+    with open_polyshear_h5(path, "shear") as handle:
+        index = snapshot_index(handle, path)
+        state = handle[f"snapshots/{index:03d}"]
+        try:
+            return state["contacts/gap"][:], state["particles/diameter"][:]
+        except KeyError as error:
+            raise SystemExit(f"error: {path}: snapshot {index:03d} lacks a dataset ({error})")
+
+
+# ---------------------------------------------------------------------------- measures
+
+def critical_state(series, fraction):
+    epsq = series["epsq"].to_numpy()
+    return series[epsq >= fraction * np.nanmax(epsq)]
+
+
+def stress_mismatch(rows):
+    """The mean over rows of max_i |s_ii - wall_s_ii| / p."""
+    gaps = [np.abs(rows[axis] - rows[f"wall_{axis}"]) for axis in ("sxx", "syy", "szz")]
+    return float((np.max(gaps, axis=0) / rows["p"]).mean())
+
+
+def overlaps(gaps, diameters):
+    """(mean, largest) overlap over the mean diameter; 0 without contact points."""
+    overlap = np.clip(-np.asarray(gaps, dtype=float), 0, None) / float(np.mean(diameters))
+    return (float(overlap.mean()), float(overlap.max())) if overlap.size else (0.0, 0.0)
+
+
+def measure_run(series, snapshots, gaps, diameters, fraction):
+    """Every metric of one run."""
+    late = critical_state(series, fraction)
+    last, snapshot = series.iloc[-1], snapshots.iloc[-1]
+    mean_overlap, max_overlap = overlaps(gaps, diameters)
+    return dict(peak_q_over_p=float(series["q_over_p"].max()), critical_q_over_p=float(late["q_over_p"].mean()),
+                z_end=float(last["z"]), epsp_end=float(last["epsp"]), a=float(snapshot["a"]),
+                a_n=float(snapshot["a_n"]), a_t=float(snapshot["a_t"]), mean_overlap_over_d=mean_overlap,
+                max_overlap_over_d=max_overlap, stress_mismatch=stress_mismatch(late))
+
+
+def measure_cost(compress_s, shear_s, particles, compress_steps, series):
+    wall_s = compress_s + shear_s
+    steps = compress_steps + int(series["step"].iloc[-1])
+    return dict(wall_s=wall_s, compress_s=compress_s, shear_s=shear_s, particles=particles,
+                particle_steps_per_s=particles * steps / wall_s if wall_s > 0 else float("nan"),
+                median_sweeps=float(series["sweeps"].median()))
+
+
+def add_errors(rows):
+    """Each row's error of each metric against its sample's reference mean, the
+    reference's spread over seeds and whether the error lies within it."""
+    for sample in sorted({row["sample"] for row in rows}):
+        references = [row for row in rows if row["sample"] == sample and row["knob"] == REFERENCE]
+        if len(references) < 2:
+            raise SystemExit(f"error: sample {sample}: {len(references)} reference run(s); at least 2 (seeds) "
+                             "are needed to tell an error from the spread over seeds")
+        for metric in METRICS:
+            values = np.array([row[metric] for row in references])
+            mean, noise = float(values.mean()), float(values.std(ddof=1))
+            for row in rows:
+                if row["sample"] == sample:
+                    row[f"{metric}_error"] = row[metric] - mean
+                    row[f"{metric}_noise"] = noise
+                    row[f"{metric}_below_noise"] = bool(abs(row[metric] - mean) <= noise)
+    return rows
+
+
+# ---------------------------------------------------------------------------- the table
+
+def columns():
+    names = ["sample", "knob", "value", "seed"] + COST
+    for metric in METRICS:
+        names += [metric, f"{metric}_error", f"{metric}_noise", f"{metric}_below_noise"]
+    return names
+
+
+def cell(value):
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.10g}"
+    return str(value)
+
+
+def to_csv(rows, provenance):
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns())
+    for row in rows:
+        writer.writerow([cell(row[name]) for name in columns()])
+    return csv_comment(provenance) + buffer.getvalue()
+
+
+def to_markdown(rows, study, provenance):
+    """The headline columns; the CSV holds every metric, error and noise."""
+    shown = ["critical_q_over_p", "z_end", "epsp_end", "max_overlap_over_d", "stress_mismatch"]
+    lines = [f"# Speed/accuracy trade study: study `{study}`", "",
+             "Each metric's error is against the mean of the sample's reference runs; `~` marks an error within "
+             "the reference's spread over seeds (the sample standard deviation).", "",
+             "| sample | knob | value | seed | wall s | particle-steps/s | median sweeps | "
+             + " | ".join(f"{name} (error)" for name in shown) + " |",
+             "|---|---|---|---:|---:|---:|---:|" + "---:|" * len(shown)]
+    for row in rows:
+        metrics = [f"{row[name]:.4g} ({row[f'{name}_error']:+.3g}{' ~' if row[f'{name}_below_noise'] else ''})"
+                   for name in shown]
+        lines.append("| " + " | ".join([row["sample"], row["knob"], str(row["value"]), str(row["seed"]),
+                                        f"{row['wall_s']:.3g}", f"{row['particle_steps_per_s']:.4g}",
+                                        f"{row['median_sweeps']:.4g}"] + metrics) + " |")
+    lines += ["", "## Definitions", "", "```", DEFINITIONS.rstrip(), "```"]
+    lines += ["", "## Provenance", ""] + [f"- {key}: `{value}`" for key, value in provenance.items()]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=f"{__doc__}\n\n{DEFINITIONS}",
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--run", nargs=10, action="append", default=[],
+                        metavar=("SAMPLE", "KNOB", "VALUE", "SEED", "SERIES_CSV", "SNAPSHOTS_CSV", "SHEAR_H5",
+                                 "COMPRESS_H5", "COMPRESS_TSV", "SHEAR_TSV"),
+                        help="one run of the trade study and its files; repeatable")
+    parser.add_argument("--study", required=True, help="the study's name, for the Markdown title")
+    parser.add_argument("--critical-fraction", type=float, default=DEFAULT_CRITICAL_FRACTION,
+                        help=f"critical state: eps_q >= F * max eps_q (default {DEFAULT_CRITICAL_FRACTION})")
+    parser.add_argument("--csv", required=True, help="output: the table as CSV")
+    parser.add_argument("--markdown", required=True, help="output: the table as Markdown")
+    args = parser.parse_args(argv)
+    if not 0 < args.critical_fraction < 1:
+        raise SystemExit(f"error: --critical-fraction {args.critical_fraction}: must lie in (0, 1)")
+    if not args.run:
+        raise SystemExit("error: no --run given")
+
+    rows, commits = [], set()
+    for sample, knob, value, seed, series_path, snapshots_path, shear_path, packing_path, compress_tsv, shear_tsv \
+            in args.run:
+        series = read_numeric(series_path, SERIES, "series")
+        snapshots = read_numeric(snapshots_path, SNAPSHOTS, "snapshots")
+        gaps, diameters = read_last_snapshot(shear_path)
+        cost = measure_cost(read_wall_seconds(compress_tsv), read_wall_seconds(shear_tsv), len(diameters),
+                            read_compress_steps(packing_path), series)
+        rows.append(dict(sample=sample, knob=knob, value=value, seed=seed, **cost,
+                         **measure_run(series, snapshots, gaps, diameters, args.critical_fraction)))
+        commits.add(provenance_of_h5(shear_path).get("git_commit", "?"))
+    add_errors(rows)
+    first = args.run[0][4]
+    provenance = {"program": "workflow/scripts/tradeoff_table.py", "study": args.study,
+                  "series": f"polyshear export ({provenance_of_csv(first).get('program', '?')})",
+                  "shear files": f"git {', '.join(sorted(commits))}", "runs": str(len(rows)),
+                  "critical state": f"mean over eps_q >= {args.critical_fraction:g} * max eps_q",
+                  "error": "metric - mean of the sample's reference runs; noise: their sample standard deviation"}
+    write_text(args.csv, to_csv(rows, provenance))
+    write_text(args.markdown, to_markdown(rows, args.study, provenance))
+
+
+def from_snakemake(rule):
+    files = zip(rule.input.series, rule.input.snapshots, rule.input.shear, rule.input.packing,
+                rule.input.compress_cost, rule.input.shear_cost)
+    arguments = []
+    for identity, paths in zip(rule.params.rows, files):
+        arguments += ["--run", *identity, *paths]
+    return arguments + ["--study", rule.params.study, "--critical-fraction", rule.params.critical_fraction,
+                        "--csv", rule.output.csv, "--markdown", rule.output.markdown]
+
+
+if __name__ == "__main__":
+    run(main, from_snakemake, globals())
