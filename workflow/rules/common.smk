@@ -6,7 +6,7 @@ import shlex
 import sys
 
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
-from config_check import check_config, preset_physics, scaled_size  # noqa: E402
+from config_check import check_config, preset_physics  # noqa: E402
 
 from snakemake.utils import validate  # noqa: E402
 
