@@ -79,12 +79,14 @@ def build_table(tmp_path, *runs):
 
 
 def reference_and_variants(tmp_path):
-    """Reference q/p 0.30 and 0.32 (mean 0.31, spread 0.01414); a dt run at 0.32
-    (error 0.01, within the spread) and a fast preset at 0.40 (error 0.09)."""
+    """Reference q/p 0.30 and 0.32 (mean 0.31, spread 0.01414); the default at 0.31
+    (error 0), a dt run at 0.32 (error 0.01, within the spread) and a fast preset at
+    0.40 (error 0.09)."""
     return build_table(
         tmp_path,
         run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30, a=0.10),
         run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32, a=0.12),
+        run_arguments(tmp_path, "default", "S2", "default", "", 1, 0.31, a=0.11),
         run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1, 0.32, a=0.11, compress_s=1.5, shear_s=0.5),
         run_arguments(tmp_path, "fast", "S2", "preset", "fast", 1, 0.40, a=0.2, gaps=(-0.02,)))
 
@@ -93,6 +95,7 @@ def test_table_errors_against_the_reference_mean(tmp_path):
     table = reference_and_variants(tmp_path).set_index("knob")
     assert table.loc["dt", "critical_q_over_p"] == pytest.approx(0.32)
     assert table.loc["dt", "critical_q_over_p_error"] == pytest.approx(0.01)
+    assert table.loc["default", "critical_q_over_p_error"] == pytest.approx(0.0, abs=1e-12)
     assert table.loc["preset", "critical_q_over_p_error"] == pytest.approx(0.09)
     assert table.loc["dt", "critical_q_over_p_noise"] == pytest.approx(0.02 / np.sqrt(2))
     assert table.loc["dt", "peak_q_over_p"] == pytest.approx(0.64)
@@ -223,5 +226,6 @@ def test_runs_share_settings_and_skip_what_a_sample_lacks():
     assert [row for row in by_sample["S1"] if row[0] == "particles"] == [
         ("particles", 20, 4, "particles=20"), ("particles", 20, 5, "particles=20")]
     assert [row[2] for row in by_sample["S1"] if row[0] == "reference"] == [4, 5]
+    assert [row for row in by_sample["S1"] if row[0] == "default"] == [("default", "", 4, "default")]
     assert runs.physics("S1", "dt=0.001")["dt"] == 1.0e-3 and runs.particles("S1", "particles=20") == 20
     assert runs.shear("S2", "default") == dict(velocity=0.1, max_strain=0.05, snapshots=[0.05], series_every=1)

@@ -1,8 +1,9 @@
 """The trade study's Pareto figure: cost (wall s of compression + shear) against the
 error of the critical-state q/p, one panel per sample, one curve per knob through its
-values (each the mean over its seeds, in the order of the values), the presets
-marked, and the reference's spread over seeds shaded (errors below it cannot be told
-from seed noise). Input: the table of tradeoff_table.py."""
+values (each the mean over its seeds, in the order of the values), the default
+settings they vary and the presets marked, and the reference's spread over seeds
+shaded (errors below it cannot be told from seed noise). Input: the table of
+tradeoff_table.py."""
 import argparse
 import sys
 from pathlib import Path
@@ -19,7 +20,7 @@ from outputs import figure_arguments, provenance_of_csv, read_table, run, save_f
 ERROR = "critical_q_over_p_error"
 NOISE = "critical_q_over_p_noise"
 COLUMNS = ["sample", "knob", "value", "seed", "wall_s", ERROR, NOISE]
-SPECIAL = ("reference", "preset")
+SPECIAL = ("reference", "default", "preset")
 
 
 def knob_curve(rows):
@@ -29,14 +30,18 @@ def knob_curve(rows):
     return list(grouped.index), grouped["wall_s"].to_numpy(), grouped["abs_error"].to_numpy()
 
 
-def sample_panel(axes, sample, rows):
+def sample_panel(axes, sample, rows, colors):
+    """colors: {knob: colour}, the same in every panel."""
     noise = float(rows[NOISE].iloc[0])
     axes.axhspan(0, noise, color="0.9", label="reference spread over seeds")
-    for index, (knob, knob_rows) in enumerate(rows[~rows["knob"].isin(SPECIAL)].groupby("knob")):
+    for knob, knob_rows in rows[~rows["knob"].isin(SPECIAL)].groupby("knob"):
         values, cost, error = knob_curve(knob_rows)
-        axes.plot(cost, error, marker="o", markersize=3, linewidth=1, color=f"C{index}", label=knob)
+        axes.plot(cost, error, marker="o", markersize=3, linewidth=1, color=colors[knob], label=knob)
         for value, x, y in zip(values, cost, error):
             axes.annotate(f"{float(value):g}", (x, y), fontsize=5, xytext=(2, 2), textcoords="offset points")
+    default = rows[rows["knob"] == "default"]
+    axes.scatter(default["wall_s"], default[ERROR].abs(), marker="D", color="k", s=18, zorder=3,
+                 label="default (the knobs' centre)")
     reference = rows[rows["knob"] == "reference"]
     axes.scatter(reference["wall_s"], reference[ERROR].abs(), marker="s", color="k", s=14, label="reference seeds")
     for _, preset in rows[rows["knob"] == "preset"].iterrows():
@@ -53,9 +58,11 @@ def sample_panel(axes, sample, rows):
 
 def pareto_figure(table):
     samples = sorted(table["sample"].unique())
+    knobs = sorted(set(table["knob"]) - set(SPECIAL))
+    colors = {knob: f"C{index}" for index, knob in enumerate(knobs)}
     figure, panels = plt.subplots(1, len(samples), figsize=(4.8 * len(samples), 3.8), squeeze=False)
     for axes, sample in zip(panels[0], samples):
-        sample_panel(axes, sample, table[table["sample"] == sample])
+        sample_panel(axes, sample, table[table["sample"] == sample], colors)
     figure.tight_layout()
     return figure
 

@@ -7,13 +7,14 @@ settings (a knob at its default value, the balanced preset) share one run."""
 from config_check import scaled_size
 
 REFERENCE = "reference"
+DEFAULT = "default"
 PRESET = "preset"
 # knobs a sphere sample does not have
 POLYHEDRON_KNOBS = ["face_points"]
 
 
 def run_name(changes):
-    return "_".join(f"{key}={value}" for key, value in sorted(changes.items())) or "default"
+    return "_".join(f"{key}={value}" for key, value in sorted(changes.items())) or DEFAULT
 
 
 class TradeoffRuns:
@@ -37,10 +38,12 @@ class TradeoffRuns:
         return dict(sample=sample, knob=knob, value=value, seed=seed, run=run_name(changes), changes=changes)
 
     def _sample_rows(self, sample):
-        """The reference on every seed, each knob value (the particles knob on every
-        seed, the others on the first), each preset on the first seed."""
+        """The reference on every seed, the default settings that the knobs vary, each
+        knob value (the particles knob on every seed, the others on the first), each
+        preset; all but the reference and the particles knob on the first seed."""
         default, seeds = self.default(sample), self.tradeoff["seeds"]
         rows = [self._row(sample, REFERENCE, "", seed, {**default, **self.tradeoff["reference"]}) for seed in seeds]
+        rows.append(self._row(sample, DEFAULT, "", seeds[0], default))
         for knob, values in self.tradeoff["knobs"].items():
             if knob in POLYHEDRON_KNOBS and sample not in self.polyhedron_samples:
                 continue
