@@ -15,6 +15,8 @@ using Clock = std::chrono::steady_clock;
 // barrier cost more than the loop (and far more on an oversubscribed machine).
 constexpr int parallel_threshold = 256;
 
+std::size_t kind_index(ShapeKind kind) { return static_cast<std::size_t>(kind); }
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -135,9 +137,11 @@ void MoreauJean::detect(double alert_distance) {
   const std::vector<BodyPair>& pairs = broad_phase_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const BodyPair& pair = pairs[k];
-    const NarrowPhase routine = narrow_phases_.routine(scene_.model.shape[static_cast<std::size_t>(pair.low)],
-                                                       scene_.model.shape[static_cast<std::size_t>(pair.high)]);
+    const ShapeKind low_kind = scene_.model.shape[static_cast<std::size_t>(pair.low)];
+    const ShapeKind high_kind = scene_.model.shape[static_cast<std::size_t>(pair.high)];
+    const NarrowPhase routine = narrow_phases_.routine(low_kind, high_kind);
     if (routine == nullptr) continue;
+    ++narrow_phase_calls_[kind_index(std::min(low_kind, high_kind))][kind_index(std::max(low_kind, high_kind))];
     const int count = routine(input, pair.low, pair.high, pair_memory_[k], found);
     contacts_.insert(contacts_.end(), found, found + count);
   }
@@ -260,10 +264,13 @@ Vec3 MoreauJean::point_velocity(int body, const Vec3& lever) const {
 
 // P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P).
 void MoreauJean::apply_impulse(const ContactRow& row, const Vec3& local_impulse) {
+  apply_world_impulse(row, row.frame * local_impulse);
+}
+
+void MoreauJean::apply_world_impulse(const ContactRow& row, const Vec3& world) {
   const auto a = static_cast<std::size_t>(row.body_a);
   const auto b = static_cast<std::size_t>(row.body_b);
   BodyState& state = scene_.state;
-  const Vec3 world = row.frame * local_impulse;
   state.velocity[b] += inverse_mass_[b] * world;
   state.angular_velocity[b] += inverse_inertia_[b] * row.lever_b.cross(world);
   state.velocity[a] -= inverse_mass_[a] * world;
@@ -329,6 +336,7 @@ void MoreauJean::warm_start() {
 StepReport MoreauJean::solve() {
   StepReport report;
   report.contact_points = static_cast<int>(rows_.size());
+  for (const ContactRow& row : rows_) report.unknowns += row.friction == 0 ? 1 : 3;
   report.converged = true;
   if (rows_.empty()) return report;
   const NlgsOptions& nlgs = options_.nlgs;
@@ -338,17 +346,20 @@ StepReport MoreauJean::solve() {
     for (ContactRow& row : rows_) {
       const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
       const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
       const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
       const Mat3& delassus = row.local.delassus;
       if (row.friction == 0) {
+        // the normal unknown only: neither tangential velocity nor tangential impulse is formed
+        const Vec3 normal_axis = row.frame.col(0);
+        const double normal_velocity = normal_axis.dot(point_b - point_a);
         const double normal =
-            solve_normal_contact(delassus(0, 0), velocity[0] - delassus(0, 0) * row.impulse[0] + row.bias);
+            solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
         const double difference = normal - row.impulse[0];
-        if (difference != 0) apply_impulse(row, Vec3(difference, 0, 0));
+        if (difference != 0) apply_world_impulse(row, difference * normal_axis);
         change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
         row.impulse[0] = normal;
       } else {
+        const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
         Vec3 local_velocity = velocity - delassus * row.impulse;
         local_velocity[0] += row.bias;
         Vec3 impulse = row.impulse;
@@ -386,6 +397,10 @@ Vec3 MoreauJean::contact_force(int body) const {
     if (row.body_a == body) force -= row.frame * row.impulse;
   }
   return force / options_.time_step;
+}
+
+long MoreauJean::narrow_phase_calls(ShapeKind first, ShapeKind second) const {
+  return narrow_phase_calls_[kind_index(std::min(first, second))][kind_index(std::max(first, second))];
 }
 
 void MoreauJean::restore(const StepperMemory& memory) {

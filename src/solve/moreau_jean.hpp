@@ -34,6 +34,7 @@
 //
 // Nothing is allocated inside step() once the contact and grid-cell counts have
 // peaked (vectors keep their capacity).
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -93,6 +94,7 @@ struct StepperMemory {
 struct StepReport {
   long step = 0;
   int contact_points = 0;
+  int unknowns = 0;           // of the solver: 3 per frictional point, 1 (normal only) per frictionless one
   double alert_distance = 0;  // the one used this step
   int sweeps = 0;
   double residual = 0;      // the convergence measure after the last sweep
@@ -118,6 +120,9 @@ class MoreauJean {
   const NarrowPhaseTable& narrow_phases() const { return narrow_phases_; }
   long broad_phase_rebuilds() const { return broad_phase_.rebuild_count(); }
   long broad_phase_pair_count() const { return static_cast<long>(broad_phase_.pairs().size()); }
+  // Narrow-phase calls since construction for one unordered pair of shape kinds:
+  // shows that a kind absent from the scene is never tested.
+  long narrow_phase_calls(ShapeKind first, ShapeKind second) const;
   StepperMemory memory() const { return {time_, steps_, previous_contacts_, previous_impulses_}; }
   void restore(const StepperMemory& memory);
 
@@ -150,12 +155,15 @@ class MoreauJean {
                          const std::vector<Vec3>& angular_velocity) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
   void apply_impulse(const ContactRow& row, const Vec3& local_impulse);
+  void apply_world_impulse(const ContactRow& row, const Vec3& world_impulse);  // P on body b, -P on a
 
   Scene& scene_;
   StepOptions options_;
   double time_ = 0;
   long steps_ = 0;
   NarrowPhaseTable narrow_phases_;
+  // [lower kind][higher kind], one increment per call (the upper triangle is used)
+  std::array<std::array<long, shape_kind_count>, shape_kind_count> narrow_phase_calls_{};
   BroadPhase broad_phase_;
   double alert_distance_;
 

@@ -189,6 +189,30 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
               1e-9 * side);
 }
 
+// A polyhedron scene never calls a sphere narrow phase: two cubes on a floor test
+// only polyhedron-polyhedron and polyhedron-plane pairs, one call per candidate.
+TEST(PolyhedronEngine, NeverTestsASpherePairKind) {
+  Scene scene;
+  const int material = add_material(scene);
+  set_contact_law(scene, material, material, 0.5, 0);
+  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
+  for (int k = 0; k < 2; ++k)
+    add_convex(scene, box(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(), material);
+  MoreauJean stepper(scene, with_gravity(2e-4));
+  long candidates = 0;
+  for (int step = 0; step < 20; ++step) {
+    stepper.step();
+    candidates += stepper.broad_phase_pair_count();
+  }
+  const long polyhedron_pairs = stepper.narrow_phase_calls(ShapeKind::polyhedron, ShapeKind::polyhedron);
+  const long plane_pairs = stepper.narrow_phase_calls(ShapeKind::plane, ShapeKind::polyhedron);
+  EXPECT_GT(polyhedron_pairs, 0);
+  EXPECT_GT(plane_pairs, 0);
+  EXPECT_EQ(polyhedron_pairs + plane_pairs, candidates);
+  for (ShapeKind other : {ShapeKind::sphere, ShapeKind::plane, ShapeKind::polyhedron})
+    EXPECT_EQ(stepper.narrow_phase_calls(ShapeKind::sphere, other), 0);
+}
+
 // A generated grain dropped at a random orientation comes to rest, and a grain at
 // rest on a convex body under gravity stands on a face: the pair is a triple
 // contact with zero velocity.
