@@ -37,8 +37,9 @@ def profile_resources():
 
 @functools.lru_cache(maxsize=None)
 def dry_run_jobs(*args):
-    """[(rule, threads, {resource: value})] of a dry run with the profile (one run per args)."""
-    result = run_snakemake("--profile", PROFILE, "-n", *args)
+    """[(rule, threads, {resource: value})] of a dry run with the profile (one run per args),
+    every job included whatever is already built."""
+    result = run_snakemake("--profile", PROFILE, "-n", "--forceall", *args)
     assert result.returncode == 0, result.stderr + result.stdout
     jobs = []
     for block in re.split(r"\n(?:local)?rule ", result.stdout)[1:]:
@@ -74,7 +75,8 @@ def test_heavy_rules_ask_for_more_than_the_defaults():
 def test_the_build_asks_for_a_bounded_number_of_threads():
     threads = {rule: count for rule, count, _ in dry_run_jobs("--configfile", "config/paper.yaml")}
     assert threads["build"] == 4
-    assert threads["compress"] == threads["shear"] == yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())["threads"]
+    paper = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
+    assert threads["compress"] == threads["shear"] == paper["threads"]
 
 
 def test_a_real_run_submits_each_job_with_its_resources(tmp_path):

@@ -39,10 +39,10 @@ set-resources:
   - build:runtime=60
   - deposit:mem_mb=2000
   - deposit:runtime=120
-  - compress:mem_mb=8000
+  - compress:mem_mb=4000
   - compress:runtime=2880
-  - shear:mem_mb=8000
+  - shear:mem_mb=4000
   - shear:runtime=2880
-  - analyze:mem_mb=8000
+  - analyze:mem_mb=4000
   - analyze:runtime=240
   - series_table:mem_mb=2000
