@@ -111,7 +111,7 @@ double cpu_seconds() {
 
 // The cost of one variant over one run.
 struct RunCost {
-  double seconds = 0;       // CPU time of the timed steps
+  double seconds = 0;       // CPU time of the timed steps (stepping only, not the counting)
   double point_sweeps = 0;  // sum over steps of contact points x sweeps
   long points = 0;
   long unknowns = 0;
@@ -147,9 +147,10 @@ RunCost run_variant(const Scene& settled, const Variant& variant, int steps) {
   MoreauJean stepper(scene, options);
   for (int step = 0; step < untimed_steps; ++step) stepper.step();
   RunCost cost;
-  const double start = cpu_seconds();
   for (int step = 0; step < steps; ++step) {
+    const double start = cpu_seconds();
     const StepReport report = stepper.step();
+    cost.seconds += cpu_seconds() - start;
     cost.point_sweeps += static_cast<double>(report.contact_points) * report.sweeps;
     cost.points += report.contact_points;
     cost.unknowns += report.unknowns;
@@ -157,7 +158,6 @@ RunCost run_variant(const Scene& settled, const Variant& variant, int steps) {
     for (const ContactRow& row : stepper.contact_rows())
       cost.wall_points += scene.model.shape[static_cast<std::size_t>(row.body_a)] == ShapeKind::plane;
   }
-  cost.seconds = cpu_seconds() - start;
   return cost;
 }
 

@@ -1,8 +1,13 @@
 #pragma once
-// Small scenes shared by the engine tests.
+// Small scenes, and checks on them, shared by the engine tests.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "scene/scene.hpp"
 #include "solve/moreau_jean.hpp"
@@ -85,6 +90,39 @@ inline double wall_stress(const BoxOfSpheres& box, const MoreauJean& stepper, in
   const auto w = static_cast<std::size_t>(wall);
   return -box.scene.model.normal[w].dot(stepper.contact_force(wall)) /
          wall_area(box.scene, box.scene.state.position, wall);
+}
+
+// Steps a scene, summing the broad phase's candidate pairs over the steps: every
+// candidate but a plane-plane one (never paired) is one narrow-phase call.
+inline long step_counting_candidates(MoreauJean& stepper, int steps) {
+  long candidates = 0;
+  for (int step = 0; step < steps; ++step) {
+    stepper.step();
+    candidates += stepper.broad_phase_pair_count();
+  }
+  return candidates;
+}
+
+// The narrow phase ran for the pair kinds `tested` (either order) and no other,
+// each at least once, one call per broad-phase candidate.
+inline void expect_narrow_phases_called_only_for(const MoreauJean& stepper, long candidates,
+                                                 const std::vector<std::pair<ShapeKind, ShapeKind>>& tested) {
+  constexpr std::array<ShapeKind, shape_kind_count> kinds{ShapeKind::sphere, ShapeKind::plane, ShapeKind::polyhedron};
+  long calls = 0;
+  for (std::size_t first = 0; first < kinds.size(); ++first)
+    for (std::size_t second = first; second < kinds.size(); ++second) {
+      const ShapeKind a = kinds[first], b = kinds[second];
+      const bool expected = std::any_of(tested.begin(), tested.end(), [&](const std::pair<ShapeKind, ShapeKind>& kind) {
+        return (kind.first == a && kind.second == b) || (kind.first == b && kind.second == a);
+      });
+      const long count = stepper.narrow_phase_calls(a, b);
+      if (expected)
+        EXPECT_GT(count, 0) << static_cast<int>(a) << "-" << static_cast<int>(b);
+      else
+        EXPECT_EQ(count, 0) << static_cast<int>(a) << "-" << static_cast<int>(b);
+      calls += count;
+    }
+  EXPECT_EQ(calls, candidates);
 }
 
 }  // namespace polyshear::testing

@@ -172,30 +172,13 @@ TEST(ContactProblem, AssemblyMatchesTheEngine) {
   EXPECT_LT(result.residual.relative_to_largest, 0.5 * engine_residual);
 }
 
-// Steps a scene, summing the broad phase's candidate pairs over the steps: every
-// candidate but a plane-plane one (never paired) is one narrow-phase call.
-long step_counting_candidates(MoreauJean& stepper, int steps) {
-  long candidates = 0;
-  for (int step = 0; step < steps; ++step) {
-    stepper.step();
-    candidates += stepper.broad_phase_pair_count();
-  }
-  return candidates;
-}
-
 TEST(NarrowPhaseCalls, SphereSceneNeverTestsAPolyhedronPairKind) {
   testing::BoxOfSpheres box = testing::box_of_spheres(4, 0.01, 0.5);
   testing::drive_all_walls(box, 1e4);
   MoreauJean stepper(box.scene, StepOptions{});
-  const long candidates = step_counting_candidates(stepper, 50);
-  const long sphere_pairs = stepper.narrow_phase_calls(ShapeKind::sphere, ShapeKind::sphere);
-  const long wall_pairs = stepper.narrow_phase_calls(ShapeKind::plane, ShapeKind::sphere);
-  EXPECT_GT(sphere_pairs, 0);
-  EXPECT_GT(wall_pairs, 0);
-  EXPECT_EQ(sphere_pairs + wall_pairs, candidates);
-  for (ShapeKind other : {ShapeKind::sphere, ShapeKind::plane, ShapeKind::polyhedron})
-    EXPECT_EQ(stepper.narrow_phase_calls(ShapeKind::polyhedron, other), 0);
-  EXPECT_EQ(stepper.narrow_phase_calls(ShapeKind::plane, ShapeKind::plane), 0);
+  const long candidates = testing::step_counting_candidates(stepper, 50);
+  testing::expect_narrow_phases_called_only_for(
+      stepper, candidates, {{ShapeKind::sphere, ShapeKind::sphere}, {ShapeKind::sphere, ShapeKind::plane}});
 }
 
 // Frictional spheres in frictionless walls: 3 unknowns per sphere-sphere point,

@@ -199,18 +199,10 @@ TEST(PolyhedronEngine, NeverTestsASpherePairKind) {
   for (int k = 0; k < 2; ++k)
     add_convex(scene, box(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(), material);
   MoreauJean stepper(scene, with_gravity(2e-4));
-  long candidates = 0;
-  for (int step = 0; step < 20; ++step) {
-    stepper.step();
-    candidates += stepper.broad_phase_pair_count();
-  }
-  const long polyhedron_pairs = stepper.narrow_phase_calls(ShapeKind::polyhedron, ShapeKind::polyhedron);
-  const long plane_pairs = stepper.narrow_phase_calls(ShapeKind::plane, ShapeKind::polyhedron);
-  EXPECT_GT(polyhedron_pairs, 0);
-  EXPECT_GT(plane_pairs, 0);
-  EXPECT_EQ(polyhedron_pairs + plane_pairs, candidates);
-  for (ShapeKind other : {ShapeKind::sphere, ShapeKind::plane, ShapeKind::polyhedron})
-    EXPECT_EQ(stepper.narrow_phase_calls(ShapeKind::sphere, other), 0);
+  const long candidates = testing::step_counting_candidates(stepper, 20);
+  testing::expect_narrow_phases_called_only_for(
+      stepper, candidates,
+      {{ShapeKind::polyhedron, ShapeKind::polyhedron}, {ShapeKind::polyhedron, ShapeKind::plane}});
 }
 
 // A generated grain dropped at a random orientation comes to rest, and a grain at
