@@ -189,6 +189,22 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
               1e-9 * side);
 }
 
+// A polyhedron scene never calls a sphere narrow phase: two cubes on a floor test
+// only polyhedron-polyhedron and polyhedron-plane pairs, one call per candidate.
+TEST(PolyhedronEngine, NeverTestsASpherePairKind) {
+  Scene scene;
+  const int material = add_material(scene);
+  set_contact_law(scene, material, material, 0.5, 0);
+  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
+  for (int k = 0; k < 2; ++k)
+    add_convex(scene, box(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(), material);
+  MoreauJean stepper(scene, with_gravity(2e-4));
+  const long candidates = testing::step_counting_candidates(stepper, 20);
+  testing::expect_narrow_phases_called_only_for(
+      stepper, candidates,
+      {{ShapeKind::polyhedron, ShapeKind::polyhedron}, {ShapeKind::polyhedron, ShapeKind::plane}});
+}
+
 // A generated grain dropped at a random orientation comes to rest, and a grain at
 // rest on a convex body under gravity stands on a face: the pair is a triple
 // contact with zero velocity.
