@@ -138,6 +138,14 @@ ConvexPolyhedron convex_hull(const std::vector<Vec3>& points) {
   return to_polyhedron(mesh, points);
 }
 
+ConvexPolyhedron box_polyhedron(const Vec3& half) {
+  std::vector<Vec3> corners;
+  for (int corner = 0; corner < 8; ++corner)
+    corners.push_back(Vec3(corner & 1 ? half.x() : -half.x(), corner & 2 ? half.y() : -half.y(),
+                           corner & 4 ? half.z() : -half.z()));
+  return convex_hull(corners);
+}
+
 ConvexPolyhedron hull_of_mesh_file(const std::string& path, int& points_inside) {
   if (!std::filesystem::is_regular_file(path))
     throw std::runtime_error("hull_of_mesh_file: no such file '" + path + "'");

@@ -12,6 +12,9 @@ namespace polyshear {
 // span no volume.
 ConvexPolyhedron convex_hull(const std::vector<Vec3>& points);
 
+// The box [-half, half], centred at the origin along the axes (its principal frame).
+ConvexPolyhedron box_polyhedron(const Vec3& half);
+
 // Reads one grain from a mesh file (OFF, OBJ, STL, PLY) and returns the convex hull
 // of its vertices. `points_inside` is set to the number of input vertices that are
 // not hull vertices (0 when the input was convex). Throws on unreadable files.

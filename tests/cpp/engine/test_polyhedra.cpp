@@ -33,14 +33,6 @@ int add_convex(Scene& scene, const ConvexPolyhedron& poly, const Vec3& centre, c
                         material);
 }
 
-ConvexPolyhedron box(const Vec3& half) {
-  std::vector<Vec3> corners;
-  for (int corner = 0; corner < 8; ++corner)
-    corners.push_back(Vec3(corner & 1 ? half.x() : -half.x(), corner & 2 ? half.y() : -half.y(),
-                           corner & 4 ? half.z() : -half.z()));
-  return convex_hull(corners);
-}
-
 // Regular tetrahedron of edge a resting on its face z = -a sqrt(2/3) / 4 (centroid at
 // the origin; its inertia is isotropic, so every frame is principal).
 ConvexPolyhedron tetrahedron(double a) {
@@ -94,7 +86,7 @@ double rotation_angle(const Quat& from, const Quat& to) { return Eigen::AngleAxi
 // rounding, the cube neither drifting, sinking nor rocking (u^{n+1} = 0 exactly at
 // each resting point, so only rounding moves it).
 TEST(PolyhedronEngine, CubeRestsFaceDownOnAPlane) {
-  OnPlane setup = resting_on_plane(box(Vec3::Constant(side / 2)), side / 2, Vec3::UnitZ(), 0.5);
+  OnPlane setup = resting_on_plane(box_polyhedron(Vec3::Constant(side / 2)), side / 2, Vec3::UnitZ(), 0.5);
   MoreauJean stepper(setup.scene, with_gravity(2e-4));
   const Vec3 start = setup.scene.state.position[1];
   const Quat start_orientation = setup.scene.state.orientation[1];
@@ -133,7 +125,7 @@ TEST_P(PolyhedronIncline, SticksOrSlidesAsCoulombSays) {
   const Vec3 downhill(std::cos(alpha), 0, -std::sin(alpha));
   const InclineCase incline = GetParam();
   const bool cube = std::string(incline.shape) == "cube";
-  OnPlane setup = cube ? resting_on_plane(box(Vec3::Constant(side / 2)), side / 2, normal, incline.friction)
+  OnPlane setup = cube ? resting_on_plane(box_polyhedron(Vec3::Constant(side / 2)), side / 2, normal, incline.friction)
                        : resting_on_plane(tetrahedron(side), tetrahedron_base_depth(side), normal, incline.friction);
   MoreauJean stepper(setup.scene, with_gravity(1e-4, cube ? 4 : 3));
   const int steps = 2000;
@@ -165,7 +157,8 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
   const int floor = add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
   constexpr int cubes = 5;
   for (int k = 0; k < cubes; ++k)
-    add_convex(scene, box(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(), material);
+    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
+               material);
   MoreauJean stepper(scene, with_gravity(2e-4));
   const std::vector<Vec3> start = scene.state.position;
   for (int step = 0; step < 20000; ++step) {
@@ -251,8 +244,8 @@ TEST_P(PolyhedronExtreme, RestsForAHundredThousandSteps) {
   const ExtremeCase extreme = GetParam();
   const std::string name = extreme.name;
   ConvexPolyhedron poly;
-  if (name == "flat") poly = box(0.5 * side * Vec3(1, 1, 0.1));
-  if (name == "needle") poly = box(0.5 * side * Vec3(1, 0.1, 0.1));
+  if (name == "flat") poly = box_polyhedron(0.5 * side * Vec3(1, 1, 0.1));
+  if (name == "needle") poly = box_polyhedron(0.5 * side * Vec3(1, 0.1, 0.1));
   if (name == "tiny_face") poly = cube_with_tiny_faces(side);
   double depth = 0;
   for (const Vec3& vertex : poly.vertices) depth = std::max(depth, -vertex.z());
