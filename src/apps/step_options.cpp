@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <stdexcept>
-#include <string>
 
 namespace polyshear::apps {
 
@@ -66,15 +65,6 @@ StepOptions resolved_step_options(const SteppingFlags& flags) {
   }
   omp_set_num_threads(flags.threads);
   return options;
-}
-
-void check_finite_state(const Packing& packing, double time) {
-  const auto& state = packing.scene.state;
-  for (std::size_t body = 0; body < state.position.size(); ++body)
-    if (!state.position[body].allFinite() || !state.velocity[body].allFinite() ||
-        !state.angular_velocity[body].allFinite())
-      throw std::runtime_error("the state became non-finite (NaN or inf) at t = " + std::to_string(time) +
-                               " s, body " + std::to_string(body) + "; try a smaller --dt");
 }
 
 }  // namespace polyshear::apps

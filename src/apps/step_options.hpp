@@ -21,7 +21,4 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
 // Gravity from the flag, the thread count set; throws on a malformed gravity.
 StepOptions resolved_step_options(const SteppingFlags& flags);
 
-// Stops a run whose state has become NaN or infinite, naming the body and the time.
-void check_finite_state(const Packing& packing, double time);
-
 }  // namespace polyshear::apps

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace polyshear {
 namespace {
@@ -119,6 +120,15 @@ double relative_kinetic_energy(const Packing& packing, const MoreauJean& stepper
   if (bearing == 0) return INFINITY;  // nothing carries load yet: far from equilibrium
   const double d = mean_particle_diameter(packing);
   return energy / bearing / (sigma0 * d * d * d);
+}
+
+void check_finite_state(const Packing& packing, double time) {
+  const auto& state = packing.scene.state;
+  for (std::size_t body = 0; body < state.position.size(); ++body)
+    if (!state.position[body].allFinite() || !state.velocity[body].allFinite() ||
+        !state.angular_velocity[body].allFinite())
+      throw NonFiniteState("the state became non-finite (NaN or inf) at t = " + std::to_string(time) + " s, body " +
+                           std::to_string(body) + "; try a smaller --dt");
 }
 
 }  // namespace polyshear

@@ -2,6 +2,7 @@
 // What a protocol measures on a packing between steps: the box, the stresses seen
 // by the walls and inside the sample, strains, coordination, inertial number.
 #include <array>
+#include <stdexcept>
 
 #include "protocol/deposit.hpp"
 #include "solve/moreau_jean.hpp"
@@ -59,5 +60,15 @@ double total_particle_mass(const Packing& packing);
 // per particle, relative to sigma0 d^3 (d the mean diameter): the quietness
 // measure of the equilibrium criterion.
 double relative_kinetic_energy(const Packing& packing, const MoreauJean& stepper, double sigma0);
+
+// A state gone NaN or infinite: the run cannot go on, and what it measured is void.
+class NonFiniteState : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Stops a run whose state has become NaN or infinite (throws NonFiniteState naming
+// the body and the time).
+void check_finite_state(const Packing& packing, double time);
 
 }  // namespace polyshear
