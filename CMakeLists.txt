@@ -71,7 +71,7 @@ target_link_libraries(polyshear_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 
 polyshear_room(shape   DIRS math shape                 DEPS CGAL::CGAL)
 polyshear_room(engine  DIRS collide solve scene        DEPS OpenMP::OpenMP_CXX)
-polyshear_room(protocol DIRS protocol                  DEPS polyshear_engine)
+polyshear_room(protocol DIRS protocol                  DEPS polyshear_engine polyshear_shape)
 polyshear_room(io      DIRS io                         DEPS polyshear_shape polyshear_protocol polyshear_hdf5
                                                             nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog)
 polyshear_room(analyze DIRS analyze                    DEPS)

@@ -1,0 +1,117 @@
+// The extremes table (issue 7): benign scenes run at a tiny scale finish with
+// finite, bounded measures; ordered scenes in equilibrium from the start balance
+// their loading; a scene that breaks becomes a row saying so, not an exception.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "protocol/extremes.hpp"
+
+namespace polyshear {
+namespace {
+
+constexpr double tiny_scale = 0.02;
+
+ExtremeCase case_named(const std::string& scene, double value = NAN) {
+  for (const ExtremeCase& extreme : extreme_cases(tiny_scale))
+    if (extreme.scene == scene && (std::isnan(value) || extreme.value == value)) return extreme;
+  throw std::logic_error("no case " + scene);
+}
+
+void expect_real_measures(const ExtremeRow& row) {
+  SCOPED_TRACE(row.scene + " " + row.note);
+  EXPECT_TRUE(row.finished);
+  EXPECT_FALSE(row.nan);
+  EXPECT_GT(row.bodies, 0);
+  EXPECT_GE(row.steps, 8);
+  EXPECT_GE(row.max_overlap_over_d, 0);
+  EXPECT_LT(row.max_overlap_over_d, 0.01);
+  EXPECT_GE(row.energy_drift, 0);
+  EXPECT_LT(row.energy_drift, 0.01);
+  EXPECT_TRUE(std::isfinite(row.stress_residual));
+  EXPECT_GE(row.sweeps_median, 1);
+  EXPECT_GE(row.sweeps_max, row.sweeps_median);
+  EXPECT_LE(row.sweeps_max, 1000);
+  EXPECT_GE(row.unconverged_fraction, 0);
+  EXPECT_LE(row.unconverged_fraction, 1);
+  EXPECT_GT(row.wall_seconds, 0);
+}
+
+TEST(Extremes, ACompressionFinishesWithRealMeasures) {
+  const ExtremeRow row = run_extreme_case(case_named("friction", 0.5));
+  expect_real_measures(row);
+  EXPECT_EQ(row.bodies, 64);
+  EXPECT_EQ(row.steps, 24);  // 1200 x 0.02
+}
+
+// Touching spheres on a cubic lattice between walls already at sigma0's position:
+// each wall's sigma0 A goes straight through the columns, the internal stress
+// equals the wall stress. The first step starts cold: stopped at the relative sweep
+// change 1.666e-4, it leaves a velocity error that settles the lattice once, by
+// about 1e-6 d (as the column of spheres in test_packings); warm start keeps it.
+TEST(Extremes, SimpleCubicLatticeBalancesTheWallsAtOnce) {
+  const ExtremeRow row = run_extreme_case(case_named("simple_cubic"));
+  expect_real_measures(row);
+  EXPECT_LT(row.stress_residual, 1e-3);
+  EXPECT_LT(row.max_overlap_over_d, 1e-5);
+}
+
+// Three cubes face on face on a floor: the floor carries their weight and the
+// tower gains no energy. At the study's NLGS tolerance a face contact held by 3
+// points lets a cube tilt within the feature-tolerance band (1e-3 of the size, on
+// each of the two faces: docs/extremes.md); the overlap must stay inside it.
+TEST(Extremes, TowerOfCubesRestsOnItsFloor) {
+  const ExtremeRow row = run_extreme_case(case_named("rest_tower"));
+  expect_real_measures(row);
+  EXPECT_EQ(row.steps, 2000);  // 1e5 x 0.02
+  EXPECT_LT(row.stress_residual, 1e-6);
+  EXPECT_LT(row.energy_drift, 1e-6);
+  EXPECT_LT(row.max_overlap_over_d, 2e-3);
+}
+
+TEST(Extremes, ANonFiniteStateIsAnUnfinishedRowWithoutMeasures) {
+  ExtremeCase broken = case_named("simple_cubic");
+  const auto build = broken.build;
+  broken.build = [build] {
+    ExtremeSetup setup = build();
+    setup.packing.scene.state.velocity[3].x() = NAN;
+    return setup;
+  };
+  const ExtremeRow row = run_extreme_case(broken);
+  EXPECT_FALSE(row.finished);
+  EXPECT_TRUE(row.nan);
+  EXPECT_NE(row.note.find("non-finite"), std::string::npos) << row.note;
+  EXPECT_TRUE(std::isnan(row.max_overlap_over_d));
+  EXPECT_TRUE(std::isnan(row.energy_drift));
+  EXPECT_TRUE(std::isnan(row.stress_residual));
+  EXPECT_TRUE(std::isnan(row.sweeps_median));
+}
+
+TEST(Extremes, AThrowingBuilderIsAnUnfinishedRowWithItsMessage) {
+  const ExtremeCase failing{"failing", "none", 0, []() -> ExtremeSetup { throw std::runtime_error("cannot build"); }};
+  const ExtremeRow row = run_extreme_case(failing);
+  EXPECT_FALSE(row.finished);
+  EXPECT_FALSE(row.nan);
+  EXPECT_EQ(row.note, "cannot build");
+  EXPECT_EQ(row.steps, 0);
+}
+
+TEST(Extremes, TheTableCoversEveryExtremeOnce) {
+  EXPECT_THROW(extreme_cases(0), std::invalid_argument);
+  std::set<std::string> scenes;
+  std::set<std::pair<std::string, double>> rows;
+  for (const ExtremeCase& extreme : extreme_cases(1)) {
+    scenes.insert(extreme.scene);
+    EXPECT_TRUE(rows.insert({extreme.scene, extreme.value}).second) << extreme.scene << " " << extreme.value;
+  }
+  const std::set<std::string> expected = {"friction", "size_ratio", "confinement", "time_step",
+                                          "flat",     "needle",     "simple_cubic", "fcc",
+                                          "cube_stack", "rest_pyramid", "rest_tower"};
+  EXPECT_EQ(scenes, expected);
+}
+
+}  // namespace
+}  // namespace polyshear
