@@ -22,6 +22,7 @@ void add_import_command(CLI::App& app, const Invocation& invocation);
 void add_export_command(CLI::App& app, const Invocation& invocation);
 void add_contacts_command(CLI::App& app, const Invocation& invocation);
 void add_vtk_command(CLI::App& app);
+void add_extremes_command(CLI::App& app, const Invocation& invocation);
 
 // --provenance-config: validated JSON text (the study config the stage runs under)
 void add_provenance_config_option(CLI::App& command, std::string& config_json);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   polyshear::apps::add_export_command(app, invocation);
   polyshear::apps::add_contacts_command(app, invocation);
   polyshear::apps::add_vtk_command(app);
+  polyshear::apps::add_extremes_command(app, invocation);
   polyshear::apps::add_inspect_command(app);
   polyshear::apps::add_fclib_command(app);
 
