@@ -17,6 +17,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/renderings.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/extremes.smk"
 
 
 rule all:
@@ -27,4 +28,5 @@ rule all:
         rules.renderings_all.input,
         rules.tables_all.input,
         rules.report.output,
+        rules.extremes_all.input,
     default_target: True

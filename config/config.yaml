@@ -16,3 +16,5 @@ shear:
 figures:
   dpi: 200
   gallery_shapes: 12
+extremes:
+  steps_scale: 0.5

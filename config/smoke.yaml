@@ -16,3 +16,5 @@ shear:
 figures:
   dpi: 80
   gallery_shapes: 6
+extremes:
+  steps_scale: 0.02

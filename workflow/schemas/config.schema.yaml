@@ -333,6 +333,22 @@ properties:
         maximum: 1.0e+6
         default: 300
         description: seconds of wall time between checkpoints
+  extremes:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the stability table at the extremes (results/<study>/tradeoff/extremes.csv and .md)
+    properties:
+      enabled:
+        type: boolean
+        default: true
+        description: run the extremes table as part of the study
+      steps_scale:
+        type: number
+        minimum: 1.0e-4
+        maximum: 100
+        default: 1
+        description: factor on every extreme scene's step count (1 = the documented table, a few minutes)
   figures:
     type: object
     additionalProperties: false

@@ -1,0 +1,31 @@
+# Stability at the extremes (issue 7): the engine alone on small scenes at extreme
+# friction, size ratio, confinement, time step, shape and order, and on long rests,
+# one row each (scenes and measures: src/protocol/extremes.hpp). It needs no sample,
+# so it runs beside the study, when extremes.enabled.
+
+EXTREMES = config["extremes"]
+
+
+rule extremes_table:
+    input:
+        program=POLYSHEAR,
+    output:
+        csv=f"{RESULTS}/tradeoff/extremes.csv",
+        markdown=f"{RESULTS}/tradeoff/extremes.md",
+    params:
+        steps_scale=EXTREMES["steps_scale"],
+    log:
+        f"{LOGS}/extremes_table.log",
+    benchmark:
+        f"{BENCHMARKS}/extremes_table.tsv"
+    threads: 1  # the scenes are a few hundred bodies at most: one thread each
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        "{input.program} extremes --steps-scale {params.steps_scale} --threads {threads}"
+        " -o {output.csv} --markdown {output.markdown} > {log} 2>&1"
+
+
+rule extremes_all:
+    input:
+        rules.extremes_table.output if EXTREMES["enabled"] else [],
