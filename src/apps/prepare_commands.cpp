@@ -88,7 +88,9 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
   CompressionParams params = options.params;
   params.laws = options.stepping.laws;
   start_compression(packing, params);
-  MoreauJean stepper(packing.scene, resolved_step_options(options.stepping));
+  const StepOptions step_options = resolved_step_options(options.stepping);
+  check_wall_speed_limit(packing, step_options);
+  MoreauJean stepper(packing.scene, step_options);
   CompressionState state;
   Progress progress("compress", options.stepping.progress_interval);
   std::uint64_t seed = 0;

@@ -83,6 +83,7 @@ void run_shear(const ShearOptions& options, const Invocation& invocation) {
   ShearOptions resolved = options;
   resolved.params = params;
   ShearRun run = start_or_resume(resolved, settings);
+  check_wall_speed_limit(run.packing, step_options);
   std::vector<double> targets = options.snapshots;
   std::sort(targets.begin(), targets.end());
 

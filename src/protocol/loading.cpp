@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 namespace polyshear {
 namespace {
@@ -15,6 +17,27 @@ constexpr std::size_t bottom = 4, top = 5;
 void apply_contact_laws(Packing& packing, const ContactLaws& laws) {
   set_contact_law(packing.scene, particle_material, particle_material, laws.particle_friction, laws.restitution);
   set_contact_law(packing.scene, particle_material, wall_material, laws.wall_friction, laws.restitution);
+}
+
+void check_wall_speed_limit(const Packing& packing, const StepOptions& options) {
+  const Scene& scene = packing.scene;
+  const double h = options.time_step, limit = options.wall_speed_limit;
+  for (int wall : packing.walls) {
+    const auto w = std::size_t(wall);
+    if (scene.loading.drive[w] != Drive::stress) continue;
+    const double area = wall_area(scene, scene.state.position, wall);
+    const double cap = scene.model.mass[w] * limit / (h * area);
+    if (scene.loading.drive_value[w] <= cap) continue;
+    char message[400];
+    std::snprintf(message, sizeof message,
+                  "wall %d: the wall speed limit %.3g m/s caps the stress it can exert at dt %.3g s to m v / (dt A) "
+                  "= %.3g Pa, below its %.3g Pa; raise --wall-speed-limit to %.3g m/s, lower --dt to %.3g s or make "
+                  "the walls heavier (deposit --wall-mass-factor)",
+                  wall, limit, h, cap, scene.loading.drive_value[w],
+                  scene.loading.drive_value[w] * h * area / scene.model.mass[w], scene.model.mass[w] * limit /
+                  (scene.loading.drive_value[w] * area));
+    throw std::invalid_argument(message);
+  }
 }
 
 void start_compression(Packing& packing, const CompressionParams& params) {

@@ -38,6 +38,15 @@ struct CompressionState {
   bool in_equilibrium = false;
 };
 
+// The engine caps a stress-driven wall's free speed at options.wall_speed_limit
+// (moreau_jean.hpp), so a wall at rest against a jammed packing pushes with at most
+// m v_lim / (h A): a stress above that is never reached, and nothing said so (the
+// extremes table found walls at 1e6 Pa carrying 6 % of it). Throws
+// std::invalid_argument naming the wall, its cap and the ways out when
+// sigma A h / m > v_lim for a stress-driven wall (A its current area, the largest
+// of a compression).
+void check_wall_speed_limit(const Packing& packing, const StepOptions& options);
+
 // Sets the drives and laws for the compression.
 void start_compression(Packing& packing, const CompressionParams& params);
 // Evaluates the criterion after a step (call every check_every steps).
