@@ -25,6 +25,12 @@ constexpr double standard_friction = 0.5;
 constexpr int particle_material = 0;  // the materials apply_contact_laws sets
 constexpr int wall_material = 1;
 
+std::string fixed(double value, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
 long scaled(double base_steps, double scale) { return std::max(8L, std::lround(base_steps * scale)); }
 
 // The study's stepping defaults (apps/step_options): h = 2e-4 s, theta 1/2, NLGS at
@@ -36,18 +42,38 @@ StepOptions study_options(double time_step) {
   return options;
 }
 
+// Walls heavy enough that the speed limit lets them exert twice sigma0 from rest
+// (check_wall_speed_limit): else a stiff confinement is never reached. Returns the
+// factor applied to their masses (1: the deposit's walls were heavy enough).
+double walls_able_to_push(Packing& packing, const StepOptions& options, double sigma0) {
+  Scene& scene = packing.scene;
+  double factor = 1;
+  for (int wall : packing.walls) {
+    const double area = wall_area(scene, scene.state.position, wall);
+    const double needed = 2 * sigma0 * options.time_step * area / options.wall_speed_limit;
+    factor = std::max(factor, needed / scene.model.mass[std::size_t(wall)]);
+  }
+  for (int wall : packing.walls) scene.model.mass[std::size_t(wall)] *= factor;
+  return factor;
+}
+
 ExtremeSetup confined(Packing packing, double friction, double sigma0, long steps) {
   CompressionParams params;
   params.confining = sigma0;
   params.laws.particle_friction = friction;
   start_compression(packing, params);
-  return {std::move(packing), study_options(2e-4), steps, sigma0, ""};
+  ExtremeSetup setup{std::move(packing), study_options(2e-4), steps, sigma0, ""};
+  if (const double factor = walls_able_to_push(setup.packing, setup.options, sigma0); factor > 1)
+    setup.note = "walls " + fixed(factor, 1) + " x heavier than the deposit's, for the wall speed limit";
+  return setup;
 }
 
-// The study's deposit (initial solid fraction 0.25): at the wall speed limit the
-// walls close in within a few hundred steps, the rest of the run settles.
-Packing sphere_deposit(const std::vector<SizeClass>& sizes, int particles) {
+// The study's deposit (initial solid fraction 0.25: at the wall speed limit the
+// walls close in within a few hundred steps, the rest of the run settles); a
+// bidisperse one of 64 needs a looser start to place its large spheres.
+Packing sphere_deposit(const std::vector<SizeClass>& sizes, int particles, double initial_solid_fraction = 0.25) {
   DepositParams params;
+  params.initial_solid_fraction = initial_solid_fraction;
   params.particles = particles;
   params.sizes = sizes;
   params.density = density;
@@ -222,7 +248,7 @@ std::vector<ExtremeCase> sphere_cases(double scale) {
                      }});
   for (double ratio : {3.0, 10.0})
     cases.push_back({"size_ratio", "d_max/d_min", ratio, [=] {
-                       return confined(sphere_deposit({{diameter, 0.5}, {diameter / ratio, 0.5}}, 64),
+                       return confined(sphere_deposit({{diameter, 0.5}, {diameter / ratio, 0.5}}, 64, 0.15),
                                        standard_friction, standard_sigma0, steps);
                      }});
   for (double sigma0 : {1e2, 1e3, 1e4, 1e5, 1e6, 1e7})
@@ -253,12 +279,6 @@ std::vector<ExtremeCase> shape_and_order_cases(double scale) {
       {"rest_pyramid", "steps", double(rest), [=] { return rest_pyramid(rest); }},
       {"rest_tower", "steps", double(rest), [=] { return rest_tower(rest); }},
   };
-}
-
-std::string fixed(double value, int decimals) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
 }
 
 double smallest_size(const Packing& packing) {
@@ -324,6 +344,7 @@ class BalanceTail {
 };
 
 void run_and_measure(ExtremeSetup& setup, ExtremeRow& row) {
+  check_wall_speed_limit(setup.packing, setup.options);
   MoreauJean stepper(setup.packing.scene, setup.options);
   const double d = smallest_size(setup.packing);
   const double scale = energy_scale(setup);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "protocol/extremes.hpp"
+#include "protocol/loading.hpp"
 
 namespace polyshear {
 namespace {
@@ -70,6 +71,23 @@ TEST(Extremes, TowerOfCubesRestsOnItsFloor) {
   EXPECT_LT(row.stress_residual, 1e-6);
   EXPECT_LT(row.energy_drift, 1e-6);
   EXPECT_LT(row.max_overlap_over_d, 2e-3);
+}
+
+// The premise of check_wall_speed_limit: walls whose speed limit caps them at half
+// of sigma0 (m v_lim / (h A) = sigma0 / 2) on a lattice that cannot give way carry
+// that cap, not sigma0 -- and the check refuses them before a step is taken.
+TEST(WallSpeedLimit, CapsTheStressOfLightWallsAndIsRefused) {
+  ExtremeSetup setup = case_named("simple_cubic").build();
+  Packing& packing = setup.packing;
+  EXPECT_NO_THROW(check_wall_speed_limit(packing, setup.options));
+  const double h = setup.options.time_step, limit = setup.options.wall_speed_limit;
+  for (int wall : packing.walls)
+    packing.scene.model.mass[std::size_t(wall)] =
+        0.5 * setup.sigma0 * h * wall_area(packing.scene, packing.scene.state.position, wall) / limit;
+  EXPECT_THROW(check_wall_speed_limit(packing, setup.options), std::invalid_argument);
+  MoreauJean stepper(packing.scene, setup.options);
+  for (int step = 0; step < 20; ++step) stepper.step();
+  for (double stress : wall_stresses(packing, stepper)) EXPECT_NEAR(stress, 0.5 * setup.sigma0, 1e-3 * setup.sigma0);
 }
 
 TEST(Extremes, ANonFiniteStateIsAnUnfinishedRowWithoutMeasures) {
