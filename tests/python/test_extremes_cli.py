@@ -1,0 +1,30 @@
+"""`polyshear extremes` as the workflow runs it: the table's columns, its provenance
+head, its Markdown twin, and a clear error for an unknown scene."""
+import pandas as pd
+from outputs import provenance_of_csv
+
+COLUMNS = ["scene", "parameter", "value", "bodies", "steps", "finished", "nan", "max_overlap_over_d",
+           "energy_drift", "stress_residual", "sweeps_median", "sweeps_max", "unconverged_fraction", "wall_s",
+           "note"]
+
+
+def test_selected_scenes_make_one_row_each(polyshear, tmp_path):
+    result = polyshear("extremes", "--only", "simple_cubic", "rest_pyramid", "--steps-scale", 0.01,
+                       "-o", tmp_path / "x.csv", "--markdown", tmp_path / "x.md")
+    assert "simple_cubic" in result.stderr and "rest_pyramid" in result.stderr  # progress lines
+    table = pd.read_csv(tmp_path / "x.csv", comment="#")
+    assert list(table.columns) == COLUMNS
+    assert list(table.scene) == ["simple_cubic", "rest_pyramid"]
+    assert table.finished.all() and not table.nan.any()
+    assert list(table.steps) == [8, 1000]  # at least 8 steps; 1e5 x 0.01
+    assert (table.max_overlap_over_d < 1e-5).all() and (table.stress_residual < 1e-3).all()
+    assert "--only simple_cubic rest_pyramid" in provenance_of_csv(tmp_path / "x.csv")["command"]
+    markdown = (tmp_path / "x.md").read_text()
+    assert "| scene | parameter |" in markdown and "| rest_pyramid | steps |" in markdown
+
+
+def test_an_unknown_scene_is_refused_and_writes_nothing(polyshear, tmp_path):
+    result = polyshear("extremes", "--only", "cubes", "-o", tmp_path / "x.csv", check=False)
+    assert result.returncode == 1
+    assert "no scene named 'cubes'" in result.stderr
+    assert not (tmp_path / "x.csv").exists()
