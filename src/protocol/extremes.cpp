@@ -5,10 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <limits>
 #include <memory>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 

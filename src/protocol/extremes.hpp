@@ -16,12 +16,14 @@
 //   rest_tower   steps              1e5              3 cubes stacked on a floor, gravity; 1e5
 // Each confined scene has six stress-driven walls at sigma0, zero gravity, e = 0,
 // friction 0 with the walls, the study's stepping defaults (theta 1/2, NLGS
-// tolerance 1.666e-4 capped at 1000 sweeps, wall speed limit 0.25 m/s).
+// tolerance 1.666e-4 capped at 1000 sweeps, wall speed limit 0.25 m/s), the walls
+// made heavy enough that at h = 2e-4 the speed limit lets them exert sigma0
+// (check_wall_speed_limit; the time-step sweep keeps them, so a large h is refused).
 //
 // Measures of a run (the row):
 //   max_overlap_over_d    largest overlap of any contact point over the run / the
-//                         smallest particle size d (for flat and needle boxes d is
-//                         the length: their thickness is d/10);
+//                         smallest particle size d (for flat and needle boxes, whose
+//                         thickness is d/14 and d/10, the note gives it over the thickness);
 //   energy_drift          largest rise of E above its running minimum over the run,
 //                         over the energy scale: E only decreases through e = 0
 //                         contacts, so any rise is energy the scheme made.
