@@ -18,6 +18,7 @@ include: "workflow/rules/renderings.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/tradeoff.smk"
+include: "workflow/rules/extremes.smk"
 
 
 rule all:
@@ -29,4 +30,5 @@ rule all:
         rules.tables_all.input,
         rules.report.output,
         rules.tradeoff_all.input if config["tradeoff"]["enabled"] else [],
+        rules.extremes_all.input,
     default_target: True

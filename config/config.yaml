@@ -38,3 +38,5 @@ tradeoff:
     margin: [0.1, 1.0]
     velocity: [0.05, 0.2]
     particles: [0.5, 2]
+extremes:
+  steps_scale: 0.5

@@ -39,3 +39,5 @@ tradeoff:
     margin: []
     velocity: []
     particles: []
+extremes:
+  steps_scale: 0.02

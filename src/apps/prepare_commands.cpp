@@ -127,6 +127,7 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
   const StepOptions step_options = resolved_step_options(options.stepping);
   const std::string settings = compression_settings(options, step_options);
   auto [packing, state, memory] = start_or_resume(options, params, settings);
+  check_wall_speed_limit(packing, step_options);
   MoreauJean stepper(packing.scene, step_options);
   if (memory) stepper.restore(*memory);
   const Provenance provenance{invocation.command_line, options.config, 0};

@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <stdexcept>
-#include <string>
 
 namespace polyshear::apps {
 
@@ -82,15 +81,6 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"face_points", step.polyhedra.face_points},
           {"feature_tolerance", step.polyhedra.feature_tolerance},
           {"wall_speed_limit", step.wall_speed_limit}};
-}
-
-void check_finite_state(const Packing& packing, double time) {
-  const auto& state = packing.scene.state;
-  for (std::size_t body = 0; body < state.position.size(); ++body)
-    if (!state.position[body].allFinite() || !state.velocity[body].allFinite() ||
-        !state.angular_velocity[body].allFinite())
-      throw std::runtime_error("the state became non-finite (NaN or inf) at t = " + std::to_string(time) +
-                               " s, body " + std::to_string(body) + "; try a smaller --dt");
 }
 
 }  // namespace polyshear::apps

@@ -31,7 +31,4 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
 // Where a long run OUTPUT keeps the checkpoint it resumes from.
 inline std::filesystem::path checkpoint_path(const std::string& output) { return output + ".checkpoint"; }
 
-// Stops a run whose state has become NaN or infinite, naming the body and the time.
-void check_finite_state(const Packing& packing, double time);
-
 }  // namespace polyshear::apps
