@@ -31,7 +31,8 @@ def test_dry_run_of_each_stock_config_is_clean():
 def test_replicas_are_runs_from_their_own_seeds():
     result = run_snakemake("-n", "-p", "--configfile", "config/smoke.yaml", "--config", "replicas=3", "study=pytest-replicas")
     assert result.returncode == 0, result.stderr
-    deposits = [line for line in result.stdout.splitlines() if "polyshear deposit" in line]
+    # the study's own deposits (the trade study's have their own seeds)
+    deposits = [line for line in result.stdout.splitlines() if "polyshear deposit" in line and "/tradeoff/" not in line]
     seeds = sorted(line.split("--seed ")[1].split()[0] + " " + line.split(" -o ")[1].split()[0] for line in deposits)
     # smoke's seed is 7: replica k of each sample deposits with 7 + k - 1
     assert seeds == ["7 results/pytest-replicas/S1/deposit.h5", "7 results/pytest-replicas/S2/deposit.h5",
