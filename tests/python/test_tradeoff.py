@@ -11,7 +11,7 @@ from snakemake.utils import validate
 import pareto_figure
 import tradeoff_table
 from config_check import check_config, config_problems, preset_physics
-from tradeoff_runs import TradeoffRuns
+from tradeoff_runs import TradeoffRuns, keep_wall_stress_cap
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 HEADER = "# polyshear 0.1.0 (git abc)\n# seed: 3\n"
@@ -218,8 +218,9 @@ def test_runs_share_settings_and_skip_what_a_sample_lacks():
                           if row["sample"] == sample] for sample in ("S1", "S2")}
     # dt at its default value and the balanced preset read the default run
     assert ("dt", 2.0e-4, 4, "default") in by_sample["S2"] and ("preset", "balanced", 4, "default") in by_sample["S2"]
-    assert ("dt", 1.0e-3, 4, "dt=0.001") in by_sample["S2"]
-    assert ("preset", "fast", 4, "dt=0.0005_max_sweeps=200_tolerance=0.001") in by_sample["S2"]
+    # a longer step keeps the walls' stress cap: the speed limit scales with it
+    assert ("dt", 1.0e-3, 4, "dt=0.001_wall_speed_limit=1.25") in by_sample["S2"]
+    assert ("preset", "fast", 4, "dt=0.0005_max_sweeps=200_tolerance=0.001_wall_speed_limit=0.625") in by_sample["S2"]
     # face points: polyhedra only; particles: every seed, at half the size
     assert [row for row in by_sample["S2"] if row[0] == "face_points"] == []
     assert ("face_points", 1, 4, "face_points=1") in by_sample["S1"]
@@ -227,5 +228,13 @@ def test_runs_share_settings_and_skip_what_a_sample_lacks():
         ("particles", 20, 4, "particles=20"), ("particles", 20, 5, "particles=20")]
     assert [row[2] for row in by_sample["S1"] if row[0] == "reference"] == [4, 5]
     assert [row for row in by_sample["S1"] if row[0] == "default"] == [("default", "", 4, "default")]
-    assert runs.physics("S1", "dt=0.001")["dt"] == 1.0e-3 and runs.particles("S1", "particles=20") == 20
+    assert runs.physics("S1", "dt=0.001_wall_speed_limit=1.25")["dt"] == 1.0e-3 and runs.particles("S1", "particles=20") == 20
     assert runs.shear("S2", "default") == dict(velocity=0.1, max_strain=0.05, snapshots=[0.05], series_every=1)
+
+
+def test_a_longer_step_scales_the_wall_speed_limit_and_nothing_else():
+    default = {"dt": 2.0e-4, "wall_speed_limit": 0.25}
+    assert keep_wall_stress_cap({"dt": 1.0e-3, "wall_speed_limit": 0.25}, default)["wall_speed_limit"] == 1.25
+    assert keep_wall_stress_cap({"dt": 1.0e-4, "wall_speed_limit": 0.25}, default)["wall_speed_limit"] == 0.25
+    # a variant that sets its own limit keeps it
+    assert keep_wall_stress_cap({"dt": 1.0e-3, "wall_speed_limit": 0.3}, default)["wall_speed_limit"] == 0.3

@@ -521,7 +521,10 @@ properties:
           fast:
             type: object
             additionalProperties: false
-            default: {dt: 5.0e-4, tolerance: 1.0e-3, max_sweeps: 200}
+            # its walls may move 2.5x faster, as its step is 2.5x longer: a stress-driven
+            # wall can exert at most m v_lim / (dt A), and the programs refuse a run whose
+            # cap is below sigma0
+            default: {dt: 5.0e-4, tolerance: 1.0e-3, max_sweeps: 200, wall_speed_limit: 0.625}
             description: coarser step and looser solver, for quick looks
             # the numerical keys a preset may set, each validated as its physics key
             properties: &preset_keys
@@ -531,6 +534,7 @@ properties:
               max_sweeps: {$ref: "#/properties/physics/properties/max_sweeps", description: "physics.max_sweeps of the preset"}
               face_points: {$ref: "#/properties/physics/properties/face_points", description: "physics.face_points of the preset"}
               margin: {$ref: "#/properties/physics/properties/margin", description: "physics.margin of the preset"}
+              wall_speed_limit: {$ref: "#/properties/physics/properties/wall_speed_limit", description: "physics.wall_speed_limit of the preset"}
           balanced:
             type: object
             additionalProperties: false

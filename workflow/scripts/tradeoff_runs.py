@@ -17,6 +17,17 @@ def run_name(changes):
     return "_".join(f"{key}={value}" for key, value in sorted(changes.items())) or DEFAULT
 
 
+def keep_wall_stress_cap(settings, default):
+    """A variant with a longer step than the default's, and the default's wall speed
+    limit, gets that limit scaled with its step: a stress-driven wall can exert at most
+    m v_lim / (dt A), and the programs refuse a run whose cap falls below sigma0."""
+    longer = settings["dt"] > default["dt"]
+    if longer and settings["wall_speed_limit"] == default["wall_speed_limit"]:
+        scaled = default["wall_speed_limit"] * settings["dt"] / default["dt"]
+        return {**settings, "wall_speed_limit": float(f"{scaled:.12g}")}
+    return settings
+
+
 class TradeoffRuns:
     def __init__(self, config, preset_physics, samples, polyhedron_samples):
         """preset_physics: {preset: its whole physics}, as config_check.preset_physics gives."""
@@ -34,6 +45,7 @@ class TradeoffRuns:
 
     def _row(self, sample, knob, value, seed, settings):
         default = self.default(sample)
+        settings = keep_wall_stress_cap(settings, default)
         changes = {key: settings[key] for key in default if settings[key] != default[key]}
         return dict(sample=sample, knob=knob, value=value, seed=seed, run=run_name(changes), changes=changes)
 
