@@ -228,12 +228,18 @@ def sign_change(epsq, values):
     return None
 
 
+def critical_state(series, fraction):
+    """The series rows of the critical state: eps_q >= fraction x the test's largest eps_q."""
+    epsq = series["epsq"].to_numpy()
+    return series[epsq >= fraction * np.nanmax(epsq)]
+
+
 def measure_sample(series, snapshots, connectivity, report, critical_fraction, window):
     """Every `ours` value of one sample, and the facts its notes need."""
     epsq = series["epsq"].to_numpy()
     max_epsq = float(np.nanmax(epsq))
     threshold = critical_fraction * max_epsq
-    late = series[epsq >= threshold]
+    late = critical_state(series, critical_fraction)
     values = {}
     q_over_p = float(late["q_over_p"].mean())
     values["q_over_p"] = q_over_p

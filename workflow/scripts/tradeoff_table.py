@@ -22,13 +22,12 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from outputs import (csv_comment, open_polyshear_h5, provenance_of_csv, provenance_of_h5, run,  # noqa: E402
                      snapshot_index, write_text)
-from reproduction_table import read_numeric  # noqa: E402
+from reproduction_table import DEFAULT_CRITICAL_FRACTION, critical_state, read_numeric  # noqa: E402
 
 SERIES = ["step", "epsq", "epsp", "p", "q_over_p", "z", "sweeps", "sxx", "syy", "szz", "wall_sxx", "wall_syy",
           "wall_szz"]
 SNAPSHOTS = ["snapshot", "a", "a_n", "a_t"]
 REFERENCE = "reference"
-DEFAULT_CRITICAL_FRACTION = 0.75
 # a constant, not the docstring: under Snakemake's script directive the module has none
 DEFINITIONS = """\
   cost            wall_s: wall seconds of compression + shear (the benchmarks' `s`);
@@ -86,11 +85,6 @@ def read_last_snapshot(path):
 
 
 # ---------------------------------------------------------------------------- measures
-
-def critical_state(series, fraction):
-    epsq = series["epsq"].to_numpy()
-    return series[epsq >= fraction * np.nanmax(epsq)]
-
 
 def stress_mismatch(rows):
     """The mean over rows of max_i |s_ii - wall_s_ii| / p."""
