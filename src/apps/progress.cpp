@@ -17,14 +17,19 @@ double Progress::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+double remaining_seconds(double elapsed, double start_fraction, double fraction) {
+  return elapsed * (1 - fraction) / (fraction - start_fraction);
+}
+
 void Progress::report(const std::string& text, double fraction, bool force) {
+  if (start_fraction_ < 0 && fraction >= 0) start_fraction_ = fraction;
   const auto now = std::chrono::steady_clock::now();
   if (!force && std::chrono::duration<double>(now - last_).count() < interval_) return;
   last_ = now;
   const double seconds = elapsed();
   std::string eta;
-  if (fraction > 1e-6 && fraction < 1) {
-    const double remaining = seconds * (1 - fraction) / fraction;
+  if (fraction - start_fraction_ > 1e-6 && fraction < 1) {
+    const double remaining = remaining_seconds(seconds, start_fraction_, fraction);
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "  %.0f%%  ETA %.0f s", 100 * fraction, remaining);
     eta = buffer;

@@ -6,10 +6,15 @@
 
 namespace polyshear::apps {
 
+// Seconds left when `fraction` is done after `elapsed` seconds of a run that began at
+// `start_fraction` (a resumed run starts part-way: its pace counts from there).
+double remaining_seconds(double elapsed, double start_fraction, double fraction);
+
 class Progress {
  public:
   Progress(std::string stage, double interval_seconds);
   // `fraction` in [0, 1] gives the ETA; negative when the end is not known in advance.
+  // The first fraction passed, throttled or not, is where this run started.
   void report(const std::string& text, double fraction, bool force = false);
   void finish();
   double elapsed() const;
@@ -19,6 +24,7 @@ class Progress {
   double interval_;
   bool terminal_;
   bool live_line_open_ = false;
+  double start_fraction_ = -1;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
 };
