@@ -148,3 +148,52 @@ def test_export_vtk_draws_polyhedra_as_their_faces(polyshear, polyhedra_files):
     counts, element = piece(out / "forces_001.vtp")
     assert counts["NumberOfLines"] > 0
     assert set(values(element, "CellData", "class")) <= {1.0, 2.0, 3.0}
+
+
+def read_with_vtk(path):
+    """The file as VTK's own XML reader (the one ParaView uses) sees it; any reader error fails."""
+    from vtkmodules.vtkCommonCore import vtkCommand
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    errors = []
+    reader = vtkXMLPolyDataReader()
+    reader.AddObserver(vtkCommand.ErrorEvent, lambda *_: errors.append(path))
+    reader.SetFileName(str(path))
+    reader.Update()
+    assert not errors and reader.GetErrorCode() == 0, f"VTK could not read {path}"
+    return reader.GetOutput()
+
+
+def test_vtk_reads_every_exported_polyhedra_file_as_closed_particles(polyshear, polyhedra_files):
+    from vtkmodules.vtkFiltersCore import vtkMassProperties
+    from vtkmodules.vtkFiltersCore import vtkThreshold
+    from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
+    out = polyhedra_files / "vtk-all"
+    polyshear("export-vtk", polyhedra_files / "s.h5", "--out", out)
+    for name in sorted(path.name for path in out.glob("*.vtp")):
+        data = read_with_vtk(out / name)
+        assert data.GetNumberOfPoints() > 0, name
+    particles = read_with_vtk(out / "particles_001.vtp")
+    assert particles.GetCellData().GetArray("particle") is not None
+    with h5py.File(polyhedra_files / "s.h5", "r") as handle:
+        snapshot = handle["snapshots/001/particles"]
+        mass = snapshot["mass"][()]
+    # each particle's faces, cut out by its cell label, enclose its volume (mass / density)
+    volumes = []
+    for particle in (0, 17, 39):
+        threshold = vtkThreshold()
+        threshold.SetInputData(particles)
+        threshold.SetInputArrayToProcess(0, 0, 0, 1, "particle")  # 1: cell data
+        threshold.SetLowerThreshold(particle - 0.5)
+        threshold.SetUpperThreshold(particle + 0.5)
+        surface = vtkGeometryFilter()
+        surface.SetInputConnection(threshold.GetOutputPort())
+        properties = vtkMassProperties()
+        properties.SetInputConnection(surface.GetOutputPort())
+        properties.Update()
+        volumes.append(properties.GetVolume())
+    density = mass[[0, 17, 39]] / np.array(volumes)
+    assert np.allclose(density, density[0], rtol=1e-9), "faces do not enclose the particles' volumes"
+    forces = read_with_vtk(out / "forces_001.vtp")
+    assert forces.GetNumberOfLines() > 0
+    for name in ("fn", "ft", "class", "points", "i", "j", "strong"):
+        assert forces.GetCellData().GetArray(name) is not None, name
