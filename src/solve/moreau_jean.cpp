@@ -14,6 +14,10 @@ using Clock = std::chrono::steady_clock;
 // Loops over fewer items run on one thread: there a parallel region's start and
 // barrier cost more than the loop (and far more on an oversubscribed machine).
 constexpr int parallel_threshold = 256;
+// Narrow-phase work is split finer than the threads: pair costs differ by 100x
+// (touching polyhedra against a cached separating axis), so chunks are dealt out as
+// threads free up.
+constexpr int detection_chunks = 64;
 
 std::size_t kind_index(ShapeKind kind) { return static_cast<std::size_t>(kind); }
 
@@ -128,23 +132,44 @@ double MoreauJean::step_alert_distance() const {
   return std::max(options_.alert_distance, 4 * options_.time_step * fastest);
 }
 
+// The narrow phase runs over chunks of the pair list in parallel, each chunk into its
+// own buffer; joined in chunk order, the points come out in pair order whatever the
+// threads, so the solver sees the same rows in the same order. Each pair's memory
+// belongs to that pair alone, and the polyhedron routine's scratch is per thread.
 void MoreauJean::detect(double alert_distance) {
   const BodyState& state = scene_.state;
   if (broad_phase_.update(state.position, alert_distance)) carry_pair_memory();
-  contacts_.clear();
   const NarrowPhaseInput input{scene_.model, state.position, state.orientation, alert_distance, options_.polyhedra};
-  ContactPoint found[max_points_per_pair];
   const std::vector<BodyPair>& pairs = broad_phase_.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const BodyPair& pair = pairs[k];
-    const ShapeKind low_kind = scene_.model.shape[static_cast<std::size_t>(pair.low)];
-    const ShapeKind high_kind = scene_.model.shape[static_cast<std::size_t>(pair.high)];
-    const NarrowPhase routine = narrow_phases_.routine(low_kind, high_kind);
-    if (routine == nullptr) continue;
-    ++narrow_phase_calls_[kind_index(std::min(low_kind, high_kind))][kind_index(std::max(low_kind, high_kind))];
-    const int count = routine(input, pair.low, pair.high, pair_memory_[k], found);
-    contacts_.insert(contacts_.end(), found, found + count);
+  const int chunks = pairs.size() >= std::size_t(parallel_threshold) ? detection_chunks : 1;
+  if (int(chunk_points_.size()) < chunks) chunk_points_.resize(std::size_t(chunks));
+#pragma omp parallel for schedule(dynamic) if (chunks > 1)
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    std::vector<ContactPoint>& points = chunk_points_[std::size_t(chunk)];
+    points.clear();
+    ContactPoint found[max_points_per_pair];
+    const std::size_t first = pairs.size() * std::size_t(chunk) / std::size_t(chunks);
+    const std::size_t last = pairs.size() * std::size_t(chunk + 1) / std::size_t(chunks);
+    for (std::size_t k = first; k < last; ++k) {
+      const NarrowPhase routine = routine_of(pairs[k]);
+      if (routine == nullptr) continue;
+      const int count = routine(input, pairs[k].low, pairs[k].high, pair_memory_[k], found);
+      points.insert(points.end(), found, found + count);
+    }
   }
+  contacts_.clear();
+  for (int chunk = 0; chunk < chunks; ++chunk)
+    contacts_.insert(contacts_.end(), chunk_points_[std::size_t(chunk)].begin(), chunk_points_[std::size_t(chunk)].end());
+  for (const BodyPair& pair : pairs) {
+    if (routine_of(pair) == nullptr) continue;
+    const ShapeKind low_kind = scene_.model.shape[std::size_t(pair.low)];
+    const ShapeKind high_kind = scene_.model.shape[std::size_t(pair.high)];
+    ++narrow_phase_calls_[kind_index(std::min(low_kind, high_kind))][kind_index(std::max(low_kind, high_kind))];
+  }
+}
+
+NarrowPhase MoreauJean::routine_of(const BodyPair& pair) const {
+  return narrow_phases_.routine(scene_.model.shape[std::size_t(pair.low)], scene_.model.shape[std::size_t(pair.high)]);
 }
 
 // After a broad-phase rebuild, each pair kept takes its memory along; both lists

@@ -144,6 +144,7 @@ class MoreauJean {
   double step_alert_distance() const;
   void detect(double alert_distance);
   void carry_pair_memory();
+  NarrowPhase routine_of(const BodyPair& pair) const;
   void prepare_bodies();
   void limit_wall_speeds();
   void prepare_rows();
@@ -177,6 +178,9 @@ class MoreauJean {
   // per broad-phase pair [pairs]
   std::vector<PairMemory> pair_memory_;
   std::vector<PairMemory> previous_pair_memory_;
+
+  // per chunk of the pair list [chunks]: the points its pairs found, in pair order
+  std::vector<std::vector<ContactPoint>> chunk_points_;
 
   // per contact point [points]
   std::vector<ContactPoint> contacts_;
