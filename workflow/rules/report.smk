@@ -8,13 +8,15 @@ REPORT_FIGURES = (["fig01"] if CLASS_SAMPLES else []) + [
 rule report:
     input:
         figures=expand(f"{RESULTS}/figures/{{figure}}.png", figure=REPORT_FIGURES),
-        tables=[f"{RESULTS}/tables/reproduction.csv", f"{RESULTS}/tables/shape_statistics.csv"]
+        tables=[f"{RESULTS}/tables/reproduction.csv", f"{RESULTS}/tables/trends.csv",
+                f"{RESULTS}/tables/shape_statistics.csv"]
         + expand(f"{RESULTS}/tables/{{sample}}_snapshots.csv", sample=SAMPLES),
     output:
         f"{RESULTS}/report.html",
     params:
         study=STUDY,
-        table_titles=["Reproduction of the paper's numbers", "Shape library statistics"]
+        table_titles=["Reproduction of the paper's numbers", "The paper's trends, checked on our numbers",
+                      "Shape library statistics"]
         + [f"{sample}: analysis of each snapshot" for sample in SAMPLES],
     log:
         f"{LOGS}/report.log",

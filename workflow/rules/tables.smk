@@ -32,6 +32,28 @@ rule reproduction_table:
         "../scripts/reproduction_table.py"
 
 
+# The paper's qualitative trends (S1 against S2, the contact classes), each one
+# inequality on the reproduction table's values, with its verdict.
+rule trends_table:
+    input:
+        f"{RESULTS}/tables/reproduction.csv",
+    output:
+        csv=f"{RESULTS}/tables/trends.csv",
+        markdown=f"{RESULTS}/tables/trends.md",
+    params:
+        study=STUDY,
+    log:
+        f"{LOGS}/trends_table.log",
+    benchmark:
+        f"{BENCHMARKS}/trends_table.tsv"
+    threads: 1
+    conda:
+        "../envs/figures.yaml"
+    script:
+        "../scripts/trends_table.py"
+
+
 rule tables_all:
     input:
         rules.reproduction_table.output,
+        rules.trends_table.output,

@@ -1,0 +1,171 @@
+"""The paper's trends, checked on our numbers: each qualitative claim Azema, Radjai &
+Saussine (2009) make when they compare polyhedra (S1) with spheres (S2), or the
+contact classes of S1, written as one inequality on the reproduction table's values,
+with its verdict.
+
+Input: the reproduction table (reproduction.csv). A trend whose values are not all in
+it (a sample not run, a column missing) is 'cannot tell', with the reason. Verdicts:
+  holds          the inequality is true of our values
+  does not hold  it is false
+  cannot tell    a value it needs is missing
+The bounds that the inequalities use for the paper's "comparable", "much less" and
+"about" are written in each trend's test; they are ours, stated, not the paper's."""
+import argparse
+import csv
+import io
+import math
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from outputs import csv_comment, provenance_of_csv, read_table, run, write_text  # noqa: E402
+from reproduction_table import ROWS  # noqa: E402
+
+QUANTITY = {key: quantity for key, quantity, *_ in ROWS}
+
+
+def ratio(top, bottom):
+    return top / bottom if bottom else math.nan
+
+
+# (claim, where the paper says it, test as text, the values it needs as (key, sample),
+#  the test as a function of those values, the number to show)
+TRENDS = [
+    ("polyhedra are stronger: critical q/p of S1 above S2's (paper: about twice)", "§3, Fig. 4",
+     "q/p(S1) > q/p(S2)", [("q_over_p", "S1"), ("q_over_p", "S2")],
+     lambda s1, s2: s1 > s2, lambda s1, s2: f"ratio {ratio(s1, s2):.3g}"),
+    ("polyhedra have the larger critical friction angle phi0 (34 against 18 deg)", "§3",
+     "phi0(S1) > phi0(S2)", [("phi0", "S1"), ("phi0", "S2")],
+     lambda s1, s2: s1 > s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g} deg"),
+    ("polyhedra dilate more at the peak (psi 5 against 2.5 deg)", "§3, Fig. 5",
+     "psi_peak(S1) > psi_peak(S2)", [("psi_peak", "S1"), ("psi_peak", "S2")],
+     lambda s1, s2: s1 > s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g} deg"),
+    ("polyhedra have more contacts per particle (z 5.5 against 4)", "§4, Fig. 7",
+     "z(S1) > z(S2)", [("z", "S1"), ("z", "S2")],
+     lambda s1, s2: s1 > s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g}"),
+    ("in S1 the force anisotropy dominates the fabric anisotropy (0.88 against 0.2)", "§5, Fig. 12",
+     "(a_n + a_t)(S1) > (a + a_l)(S1)", [("force_anisotropy", "S1"), ("fabric_anisotropy", "S1")],
+     lambda force, fabric: force > fabric, lambda force, fabric: f"{force:.3g} vs {fabric:.3g}"),
+    ("in S2 force and fabric anisotropies are comparable (0.26 and 0.24)", "§5, Fig. 12",
+     "2/3 < (a_n + a_t)/(a + a_l) < 3/2 in S2", [("force_anisotropy", "S2"), ("fabric_anisotropy", "S2")],
+     lambda force, fabric: 2 / 3 < ratio(force, fabric) < 1.5, lambda force, fabric: f"ratio {ratio(force, fabric):.3g}"),
+    ("the force anisotropy is larger for polyhedra", "§5, Fig. 12",
+     "(a_n + a_t)(S1) > (a_n + a_t)(S2)", [("force_anisotropy", "S1"), ("force_anisotropy", "S2")],
+     lambda s1, s2: s1 > s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g}"),
+    ("the contact (fabric) anisotropy a is larger for spheres (by a factor 3)", "§4, Fig. 12",
+     "a(S2)/a(S1) > 1", [("a_ratio", "S2/S1")],
+     lambda r: r > 1, lambda r: f"ratio {r:.3g}"),
+    ("in S2 the tangential force anisotropy is much less than the normal one (0.05 against 0.21)", "§5",
+     "a_t(S2) < a_n(S2)/2", [("a_t", "S2"), ("a_n", "S2")],
+     lambda a_t, a_n: a_t < a_n / 2, lambda a_t, a_n: f"{a_t:.3g} vs {a_n:.3g}"),
+    ("q/p agrees with (2/5)(a + a_l + a_n + a_t) in S1", "§5, Fig. 13",
+     "|q/p over the sum - 1| < 0.1 in S1", [("sff_ratio", "S1")],
+     lambda r: abs(r - 1) < 0.1, lambda r: f"ratio {r:.3g}"),
+    ("q/p agrees with (2/5)(a + a_l + a_n + a_t) in S2", "§5, Fig. 13",
+     "|q/p over the sum - 1| < 0.1 in S2", [("sff_ratio", "S2")],
+     lambda r: abs(r - 1) < 0.1, lambda r: f"ratio {r:.3g}"),
+    ("strong forces fall off more slowly for polyhedra (beta 0.9 against 1.1)", "§6, Fig. 15",
+     "beta(S1) < beta(S2)", [("beta", "S1"), ("beta", "S2")],
+     lambda s1, s2: s1 < s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g}"),
+    ("weak forces are more numerous at low force for polyhedra (alpha -0.24 against 0.05)", "§6, Fig. 15",
+     "alpha(S1) < alpha(S2)", [("alpha", "S1"), ("alpha", "S2")],
+     lambda s1, s2: s1 < s2, lambda s1, s2: f"{s1:.3g} vs {s2:.3g}"),
+    ("about 60 % of the forces are weak, in S1", "§6",
+     "|weak fraction - 0.6| < 0.05 in S1", [("weak_fraction", "S1")],
+     lambda w: abs(w - 0.6) < 0.05, lambda w: f"{w:.3g}"),
+    ("about 60 % of the forces are weak, in S2", "§6",
+     "|weak fraction - 0.6| < 0.05 in S2", [("weak_fraction", "S2")],
+     lambda w: abs(w - 0.6) < 0.05, lambda w: f"{w:.3g}"),
+    ("simple contacts are the majority in S1 (k_s 0.7)", "§7, Fig. 17",
+     "k_s > k_d + k_t in S1", [("k_s", "S1"), ("k_d", "S1"), ("k_t", "S1")],
+     lambda k_s, k_d, k_t: k_s > k_d + k_t, lambda k_s, k_d, k_t: f"{k_s:.3g} vs {k_d + k_t:.3g}"),
+    ("double and triple contacts carry most of the shear stress", "§7, Fig. 16",
+     "(q_d + q_t)/q_s > 1 in S1", [("q_dt_over_q_s", "S1")],
+     lambda r: r > 1, lambda r: f"ratio {r:.3g}"),
+    ("simple contacts carry the largest mean force (f_s twice f_t, 2.3 times f_d)", "§7, Fig. 17",
+     "f_s/f_t > 1 and f_s/f_d > 1 in S1", [("f_s_over_f_t", "S1"), ("f_s_over_f_d", "S1")],
+     lambda over_t, over_d: over_t > 1 and over_d > 1,
+     lambda over_t, over_d: f"f_s/f_t {over_t:.3g}, f_s/f_d {over_d:.3g}"),
+]
+
+
+def verdicts(values):
+    """values: {(key, sample): float or None} -> one dict per trend."""
+    rows = []
+    for claim, where, test, needs, holds, shown in TRENDS:
+        found = [values.get(need) for need in needs]
+        absent = [f"{QUANTITY[key]} ({sample})" for (key, sample), value in zip(needs, found) if value is None]
+        if absent:
+            rows.append(dict(trend=claim, paper=where, test=test, ours="", verdict="cannot tell",
+                             note="not in the reproduction table: " + "; ".join(absent)))
+            continue
+        rows.append(dict(trend=claim, paper=where, test=test, ours=shown(*found),
+                         verdict="holds" if holds(*found) else "does not hold", note=""))
+    return rows
+
+
+def read_values(path):
+    table = read_table(path, ["quantity", "sample", "ours"], "reproduction")
+    keys = {quantity: key for key, quantity in QUANTITY.items()}
+    values = {}
+    for quantity, sample, ours in zip(table["quantity"], table["sample"], table["ours"]):
+        if quantity not in keys:
+            raise SystemExit(f"error: {path}: unknown quantity '{quantity}' (a reproduction table of another version?)")
+        try:
+            number = float(ours)
+        except (TypeError, ValueError):
+            raise SystemExit(f"error: {path}: '{ours}' is not a number ({quantity}, {sample})")
+        values[(keys[quantity], sample)] = None if math.isnan(number) else number
+    return values
+
+
+COLUMNS = ["trend", "paper", "test", "ours", "verdict", "note"]
+
+
+def to_csv(rows, provenance):
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return csv_comment(provenance) + buffer.getvalue()
+
+
+def to_markdown(rows, study, provenance):
+    tally = {verdict: sum(row["verdict"] == verdict for row in rows)
+             for verdict in ("holds", "does not hold", "cannot tell")}
+    lines = [f"# The paper's trends: study `{study}`", "",
+             f"{tally['holds']} hold, {tally['does not hold']} do not, {tally['cannot tell']} cannot be told "
+             "from this study's reproduction table. Each trend is one inequality on that table's values "
+             "(critical-state means unless it says otherwise); the bounds for 'comparable', 'much less' "
+             "and 'about' are ours.", "",
+             "| trend | paper | test | ours | verdict | note |", "|---|---|---|---|---|---|"]
+    for row in rows:
+        lines.append("| " + " | ".join(str(row[column]).replace("|", "\\|") for column in COLUMNS) + " |")
+    lines += ["", "## Provenance", ""] + [f"- {key}: `{value}`" for key, value in provenance.items()]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("reproduction", help="the reproduction table, reproduction.csv")
+    parser.add_argument("--study", required=True, help="the study's name, for the Markdown title")
+    parser.add_argument("--csv", required=True, help="output: the trends as CSV")
+    parser.add_argument("--markdown", required=True, help="output: the trends as Markdown")
+    args = parser.parse_args(argv)
+    rows = verdicts(read_values(args.reproduction))
+    upstream = provenance_of_csv(args.reproduction)
+    provenance = {"program": "workflow/scripts/trends_table.py", "study": args.study,
+                  "reproduction table": args.reproduction}
+    provenance.update({f"upstream {key}": value for key, value in upstream.items() if key != "program"})
+    write_text(args.csv, to_csv(rows, provenance))
+    write_text(args.markdown, to_markdown(rows, args.study, provenance))
+    print(to_csv(rows, {}))
+
+
+def from_snakemake(rule):
+    return [rule.input[0], "--study", rule.params.study, "--csv", rule.output.csv, "--markdown",
+            rule.output.markdown]
+
+
+if __name__ == "__main__":
+    run(main, from_snakemake, globals())
