@@ -5,6 +5,15 @@
 #include <cstdio>
 
 namespace polyshear::apps {
+namespace {
+
+// Seconds left when `fraction` is done after `elapsed` seconds of a run that began at
+// `start_fraction` (a resumed run starts part-way: its pace counts from there).
+double remaining_seconds(double elapsed, double start_fraction, double fraction) {
+  return elapsed * (1 - fraction) / (fraction - start_fraction);
+}
+
+}  // namespace
 
 Progress::Progress(std::string stage, double interval_seconds)
     : stage_(std::move(stage)),
@@ -15,10 +24,6 @@ Progress::Progress(std::string stage, double interval_seconds)
 
 double Progress::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
-
-double remaining_seconds(double elapsed, double start_fraction, double fraction) {
-  return elapsed * (1 - fraction) / (fraction - start_fraction);
 }
 
 void Progress::report(const std::string& text, double fraction, bool force) {

@@ -6,10 +6,6 @@
 
 namespace polyshear::apps {
 
-// Seconds left when `fraction` is done after `elapsed` seconds of a run that began at
-// `start_fraction` (a resumed run starts part-way: its pace counts from there).
-double remaining_seconds(double elapsed, double start_fraction, double fraction);
-
 class Progress {
  public:
   Progress(std::string stage, double interval_seconds);
