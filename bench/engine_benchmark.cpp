@@ -3,6 +3,7 @@
 // split between detection and solver. A plain program, not a timed test:
 //   polyshear_bench [spheres|polyhedra] [particles = 10000] [settle steps = 500] [timed steps = 200]
 //   polyshear_bench requires [particles = 1000] [timed steps = 50] [repeats = 5]
+//   polyshear_bench packing FILE.h5 [particles] [settle steps] [timed steps]  (packing_benchmark.cpp)
 // Grains of the paper's size distribution (50 % d = 2.5 cm, 34 % 3.75 cm,
 // 16 % 5 cm) -- spheres, or polyhedra drawn from a generated library of 200 shapes
 // at random orientations -- start on a loose cubic lattice inside six walls
@@ -30,24 +31,19 @@
 #include <vector>
 
 #include "math/random.hpp"
+#include "modes.hpp"
 #include "scene/scene.hpp"
 #include "shape/generate.hpp"
 #include "solve/moreau_jean.hpp"
+#include "timing.hpp"
 
 namespace {
 
 using namespace polyshear;
+using bench::print_figures;
+using bench::time_steps;
+using bench::Totals;
 
-struct Totals {
-  double detection = 0;
-  double solver = 0;
-  double point_sweeps = 0;
-  long sweeps = 0;
-  long points = 0;
-  long pairs = 0;          // pairs with at least one contact point
-  long candidates = 0;     // broad-phase pairs handed to the narrow phase
-  int unconverged = 0;
-};
 
 // A uniformly random rotation (Shoemake's method from three uniform draws).
 Quat random_orientation(Rng& rng) {
@@ -276,16 +272,9 @@ int requires_main(int argc, char** argv) {
 
 }  // namespace
 
-// Pairs among a step's contact points (they come sorted by identity, a pair's points adjacent).
-long pairs_of(const std::vector<ContactPoint>& points) {
-  long pairs = 0;
-  for (std::size_t k = 0; k < points.size(); ++k)
-    pairs += k == 0 || points[k].body_a != points[k - 1].body_a || points[k].body_b != points[k - 1].body_b;
-  return pairs;
-}
-
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "requires") return requires_main(argc - 2, argv + 2);
+  if (argc > 1 && std::string(argv[1]) == "packing") return bench::packing_main(argc - 2, argv + 2);
   int first = 1;
   const bool named = argc > 1 && (std::string(argv[1]) == "spheres" || std::string(argv[1]) == "polyhedra");
   const bool polyhedra = named && std::string(argv[1]) == "polyhedra";
@@ -296,7 +285,8 @@ int main(int argc, char** argv) {
   if (argc > first + 3 || particles < 1 || settle_steps < 0 || timed_steps < 1) {
     std::fprintf(stderr,
                  "usage: polyshear_bench [spheres|polyhedra] [particles >= 1] [settle steps >= 0] "
-                 "[timed steps >= 1]\n");
+                 "[timed steps >= 1]\n       polyshear_bench packing FILE.h5 [particles] [settle steps] [timed steps]\n"
+                 "       polyshear_bench requires [particles] [timed steps] [repeats]\n");
     return 2;
   }
   std::array<int, 6> walls{};
@@ -310,40 +300,10 @@ int main(int argc, char** argv) {
   const double settle_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - settle_start).count();
 
-  Totals totals;
-  const long rebuilds_before = stepper.broad_phase_rebuilds();
-  const auto start = std::chrono::steady_clock::now();
-  for (int step = 0; step < timed_steps; ++step) {
-    const StepReport report = stepper.step();
-    totals.detection += report.detection_seconds;
-    totals.solver += report.solver_seconds;
-    totals.sweeps += report.sweeps;
-    totals.points += report.contact_points;
-    totals.pairs += pairs_of(stepper.contact_points());
-    totals.candidates += stepper.broad_phase_pair_count();
-    totals.point_sweeps += static_cast<double>(report.contact_points) * report.sweeps;
-    totals.unconverged += !report.converged;
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double particle_steps = static_cast<double>(particles) * timed_steps;
-
+  const Totals totals = time_steps(stepper, timed_steps);
   std::printf("grains                         %s\n", polyhedra ? "polyhedra (library of 200)" : "spheres");
   std::printf("particles                      %d (threads %d)\n", particles, omp_get_max_threads());
   std::printf("settle steps                   %d (%.2f s)\n", settle_steps, settle_seconds);
-  std::printf("timed steps                    %d (%.2f s)\n", timed_steps, seconds);
-  std::printf("contact points per particle    %.2f\n", static_cast<double>(totals.points) / particle_steps);
-  std::printf("contact points per pair        %.2f\n",
-              static_cast<double>(totals.points) / static_cast<double>(std::max(totals.pairs, 1L)));
-  std::printf("candidate pairs per particle   %.2f\n", static_cast<double>(totals.candidates) / particle_steps);
-  std::printf("sweeps per step                %.1f (unconverged steps %d)\n",
-              static_cast<double>(totals.sweeps) / timed_steps, totals.unconverged);
-  std::printf("broad-phase rebuilds           %ld\n", stepper.broad_phase_rebuilds() - rebuilds_before);
-  std::printf("largest overlap / d_min        %.3g\n", stepper.largest_overlap() / 0.025);
-  std::printf("s per particle-step            %.3g\n", seconds / particle_steps);
-  std::printf("  detection                    %.3g\n", totals.detection / particle_steps);
-  std::printf("s per candidate pair detected  %.3g\n",
-              totals.detection / static_cast<double>(std::max(totals.candidates, 1L)));
-  std::printf("  solver                       %.3g\n", totals.solver / particle_steps);
-  std::printf("s per contact-point sweep      %.3g\n", totals.solver / std::max(totals.point_sweeps, 1.0));
+  print_figures(totals, stepper, particles, 0.025);
   return 0;
 }

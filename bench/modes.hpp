@@ -1,0 +1,10 @@
+#pragma once
+// The modes of polyshear_bench that live in their own files; argv holds the
+// mode's own arguments (after the mode's name).
+
+namespace polyshear::bench {
+
+// polyshear_bench packing FILE.h5 [particles] [settle steps] [timed steps]
+int packing_main(int argc, char** argv);
+
+}  // namespace polyshear::bench

@@ -1,0 +1,152 @@
+// polyshear_bench packing: the engine's cost on a dense packing the protocol made.
+// The lattice modes time a packing still being compacted; this one starts from a
+// compressed packing file (a `compress` stage output, e.g. results/default/S2/
+// compress.h5) and times the study's own regime, the quasistatic triaxial shear.
+// To reach sizes beyond the file's, the packing is tiled: copies of its box side
+// by side (each grain at its copy's offset, the walls between copies removed),
+// n x n x n copies for the smallest n that holds the requested count, of which the
+// `particles` grains lowest in z are kept under a top wall just above them. The
+// seams and the cut top are not in equilibrium: the settle steps, all six walls
+// stress-driven at sigma0, close them; then the top wall moves down at the shear
+// speed, the bottom one is fixed and the four lateral ones keep sigma0, and the
+// timed steps are the shear's. Physics: the pipeline's defaults (sigma0 = 10 kPa,
+// mu 0.5 between grains and 0 with the walls, h = 2e-4 s, theta 0.5, tolerance
+// 1.666e-4, cap 1000 sweeps, walls no faster than 0.25 m/s, top wall 0.1 m/s).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "io/packing_file.hpp"
+#include "modes.hpp"
+#include "protocol/loading.hpp"
+#include "protocol/measure.hpp"
+#include "timing.hpp"
+
+namespace polyshear::bench {
+
+namespace {
+
+constexpr int particle_material = 0;
+constexpr int wall_material = 1;
+
+// Adds a copy of particle `body` of `source` to `target`, shifted by `offset`.
+void add_copy(const Packing& source, int body, const Vec3& offset, Packing& target) {
+  const auto b = static_cast<std::size_t>(body);
+  const BodyModel& model = source.scene.model;
+  const Vec3 centre = source.scene.state.position[b] + offset;
+  if (model.shape[b] == ShapeKind::sphere)
+    add_sphere(target.scene, centre, model.radius[b], source.density, particle_material);
+  else
+    add_polyhedron(target.scene, model.hull[b], centre, source.scene.state.orientation[b], model.mass[b],
+                   model.principal_inertia[b], particle_material);
+  target.library_shape.push_back(source.library_shape.empty() ? -1 : source.library_shape[b]);
+}
+
+// `particles` grains from copies of `source`'s box (see the file's comment), in
+// a fresh packing with its own six walls, at rest.
+Packing tiled(const Packing& source, int particles) {
+  const Box box = box_of(source);
+  int copies = 1;
+  while (static_cast<long>(copies) * copies * copies * source.particles < particles) ++copies;
+  struct Placed {
+    int body;
+    Vec3 offset;
+    double z;
+  };
+  std::vector<Placed> placed;
+  for (int i = 0; i < copies; ++i)
+    for (int j = 0; j < copies; ++j)
+      for (int k = 0; k < copies; ++k)
+        for (int body = 0; body < source.particles; ++body) {
+          const Vec3 offset = box.extent().cwiseProduct(Vec3(i, j, k));
+          placed.push_back({body, offset, source.scene.state.position[std::size_t(body)].z() + offset.z()});
+        }
+  std::stable_sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.z < b.z; });
+  placed.resize(static_cast<std::size_t>(particles));
+
+  Packing packing;
+  packing.particles = particles;
+  packing.density = source.density;
+  packing.hull_library_shape = source.hull_library_shape;
+  add_material(packing.scene);
+  add_material(packing.scene);
+  for (const ContactHull& hull : source.scene.model.hulls) add_hull(packing.scene, hull);
+  double top = box.lo.z();
+  for (const Placed& grain : placed) {
+    add_copy(source, grain.body, grain.offset, packing);
+    top = std::max(top, grain.z + source.scene.model.bounding_radius[std::size_t(grain.body)]);
+  }
+  const Vec3 hi(box.lo.x() + copies * box.extent().x(), box.lo.y() + copies * box.extent().y(), top);
+  add_weighted_box_walls(packing, box.lo, hi, 1.0, wall_material);
+  return packing;
+}
+
+double smallest_diameter(const Packing& packing) {
+  double smallest = INFINITY;
+  for (int body = 0; body < packing.particles; ++body)
+    smallest = std::min(smallest, 2 * packing.scene.model.radius[std::size_t(body)]);
+  return smallest;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: polyshear_bench packing FILE.h5 [particles >= 1, default: the file's] "
+               "[settle steps >= 0 = 200] [timed steps >= 1 = 50]\n");
+  return 2;
+}
+
+}  // namespace
+
+int packing_main(int argc, char** argv) {
+  if (argc < 1 || argc > 4) return usage();
+  Packing source;
+  try {
+    source = read_packing(argv[0]);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "polyshear_bench packing: %s\n", error.what());
+    return 1;
+  }
+  const int particles = argc > 1 ? std::atoi(argv[1]) : source.particles;
+  const int settle_steps = argc > 2 ? std::atoi(argv[2]) : 200;
+  const int timed_steps = argc > 3 ? std::atoi(argv[3]) : 50;
+  if (particles < 1 || settle_steps < 0 || timed_steps < 1) return usage();
+
+  Packing packing = tiled(source, particles);
+  StepOptions options;
+  options.wall_speed_limit = 0.25;
+  const CompressionParams compression;
+  const ShearParams shear;
+  start_compression(packing, compression);
+  MoreauJean stepper(packing.scene, options);
+  const auto settle_start = std::chrono::steady_clock::now();
+  for (int step = 0; step < settle_steps; ++step) stepper.step();
+  const double settle_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - settle_start).count();
+  const double settled_fraction = solid_fraction(packing);
+
+  start_shear(packing, shear);
+  const Totals totals = time_steps(stepper, timed_steps);
+  const bool polyhedra = packing.scene.model.shape[0] == ShapeKind::polyhedron;
+  const Box box = box_of(packing);
+  std::printf("packing                        %s (%d %s)\n", argv[0], source.particles,
+              polyhedra ? "polyhedra" : "spheres");
+  std::printf("particles                      %d (threads %d)\n", particles, omp_get_max_threads());
+  std::printf("box L x L x H                  %.3f x %.3f x %.3f m\n", box.extent().x(), box.extent().y(),
+              box.extent().z());
+  std::printf("settle steps (isotropic)       %d (%.2f s), solid fraction then %.3f\n", settle_steps,
+              settle_seconds, settled_fraction);
+  std::printf("loading of the timed steps     triaxial shear at %.3g m/s, strain %.2e\n", shear.velocity,
+              shear.velocity * options.time_step * timed_steps / box.extent().z());
+  print_figures(totals, stepper, particles, smallest_diameter(packing));
+  return 0;
+}
+
+}  // namespace polyshear::bench
