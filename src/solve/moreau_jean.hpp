@@ -148,8 +148,11 @@ class MoreauJean {
   void prepare_bodies();
   void limit_wall_speeds();
   void prepare_rows();
+  void schedule_sweep(double alert_distance);
   void warm_start();
   StepReport solve();
+  void sweep_group(int group);
+  void sweep_row(ContactRow& row, SweepChange& change);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -172,6 +175,7 @@ class MoreauJean {
   std::vector<int> opposite_wall_;     // planes: the plane facing it (reverse normal), else -1
   std::vector<Mat3> inverse_mass_;     // linear: I/m free, n n^T/m stress wall, 0 otherwise
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
+  std::vector<std::uint8_t> moves_;    // 1: impulses change its velocity (free bodies, stress walls)
   std::vector<Vec3> start_velocity_;
   std::vector<Vec3> start_angular_velocity_;
 
@@ -185,6 +189,14 @@ class MoreauJean {
   // per contact point [points]
   std::vector<ContactPoint> contacts_;
   std::vector<ContactRow> rows_;
+  std::vector<int> sweep_order_;  // [points] row indices, group after group (schedule_sweep)
+
+  // per sweep group [groups + 1]: where it starts in sweep_order_ (the last entry ends
+  // the last group); [groups]: its part of the stopping test
+  std::vector<int> group_start_;
+  std::vector<SweepChange> group_changes_;
+  std::vector<int> group_next_;  // scratch of the sort
+  std::array<int, 4> phase_start_{};  // first group of each parallel phase, then the serial group
   std::vector<ContactPoint> previous_contacts_;  // last step's identities
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
 };
