@@ -447,6 +447,9 @@ StepReport MoreauJean::solve() {
   if (rows_.empty()) return report;
   const NlgsOptions& nlgs = options_.nlgs;
   const int serial = phase_start_[3];
+  // the rows are swept from a copy in sweep order: read in memory order, they stream
+  sweep_rows_.resize(rows_.size());
+  for (std::size_t k = 0; k < rows_.size(); ++k) sweep_rows_[k] = rows_[static_cast<std::size_t>(sweep_order_[k])];
   int sweeps = 0;
   double residual = 0;
   bool converged = false;
@@ -472,45 +475,51 @@ StepReport MoreauJean::solve() {
     }
     if (converged) break;
   }
+  for (std::size_t k = 0; k < rows_.size(); ++k)
+    rows_[static_cast<std::size_t>(sweep_order_[k])].impulse = sweep_rows_[k].impulse;
   report.sweeps = sweeps;
   report.residual = residual;
   report.converged = converged;
   return report;
 }
 
+// One Gauss-Seidel pass over a group's rows. The change is summed in a local, and
+// the row update is written out here rather than called: through a reference or a
+// call, the compiler must store and reload the sums at every row (the body updates
+// could alias them), which cost 15 % of a sweep.
 void MoreauJean::sweep_group(int group) {
-  SweepChange& change = group_changes_[static_cast<std::size_t>(group)];
-  change = SweepChange{};
-  for (int k = group_start_[static_cast<std::size_t>(group)]; k < group_start_[static_cast<std::size_t>(group) + 1]; ++k)
-    sweep_row(rows_[static_cast<std::size_t>(sweep_order_[static_cast<std::size_t>(k)])], change);
-}
-
-void MoreauJean::sweep_row(ContactRow& row, SweepChange& change) {
-  const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
-  const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-  const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
-  const Mat3& delassus = row.local.delassus;
-  if (row.friction == 0) {
-    // the normal unknown only: neither tangential velocity nor tangential impulse is formed
-    const Vec3 normal_axis = row.frame.col(0);
-    const double normal_velocity = normal_axis.dot(point_b - point_a);
-    const double normal =
-        solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
-    const double difference = normal - row.impulse[0];
-    if (difference != 0) apply_world_impulse(row, difference * normal_axis);
-    change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
-    row.impulse[0] = normal;
-  } else {
-    const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
-    Vec3 local_velocity = velocity - delassus * row.impulse;
-    local_velocity[0] += row.bias;
-    Vec3 impulse = row.impulse;
-    solve_coulomb_contact(row.local, local_velocity, row.friction, options_.nlgs.local, impulse);
-    const Vec3 difference = impulse - row.impulse;
-    if (!difference.isZero(0)) apply_impulse(row, difference);
-    change.add(difference, impulse, delassus, velocity_scale_squared);
-    row.impulse = impulse;
+  const LocalSolverOptions& local_options = options_.nlgs.local;
+  SweepChange change;
+  const int end = group_start_[static_cast<std::size_t>(group) + 1];
+  for (int k = group_start_[static_cast<std::size_t>(group)]; k < end; ++k) {
+    ContactRow& row = sweep_rows_[static_cast<std::size_t>(k)];
+    const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
+    const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
+    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+    const Mat3& delassus = row.local.delassus;
+    if (row.friction == 0) {
+      // the normal unknown only: neither tangential velocity nor tangential impulse is formed
+      const Vec3 normal_axis = row.frame.col(0);
+      const double normal_velocity = normal_axis.dot(point_b - point_a);
+      const double normal =
+          solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
+      const double difference = normal - row.impulse[0];
+      if (difference != 0) apply_world_impulse(row, difference * normal_axis);
+      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+      row.impulse[0] = normal;
+    } else {
+      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+      Vec3 local_velocity = velocity - delassus * row.impulse;
+      local_velocity[0] += row.bias;
+      Vec3 impulse = row.impulse;
+      solve_coulomb_contact(row.local, local_velocity, row.friction, local_options, impulse);
+      const Vec3 difference = impulse - row.impulse;
+      if (!difference.isZero(0)) apply_impulse(row, difference);
+      change.add(difference, impulse, delassus, velocity_scale_squared);
+      row.impulse = impulse;
+    }
   }
+  group_changes_[static_cast<std::size_t>(group)] = change;
 }
 
 void MoreauJean::finish_step() {

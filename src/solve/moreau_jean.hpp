@@ -32,6 +32,10 @@
 // Overlaps already present are not pushed apart (that would inject energy); each
 // impact at speed u overlaps by (1 - theta) h |u| at most, nothing for theta = 1.
 //
+// The NLGS sweeps the rows in groups that share no moving body, slab by slab across
+// the packing (schedule_sweep); the groups of one phase run on the threads, and the
+// order, hence every bit of the result, is the same whatever the thread count.
+//
 // Nothing is allocated inside step() once the contact and grid-cell counts have
 // peaked (vectors keep their capacity).
 #include <array>
@@ -152,7 +156,6 @@ class MoreauJean {
   void warm_start();
   StepReport solve();
   void sweep_group(int group);
-  void sweep_row(ContactRow& row, SweepChange& change);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -189,7 +192,8 @@ class MoreauJean {
   // per contact point [points]
   std::vector<ContactPoint> contacts_;
   std::vector<ContactRow> rows_;
-  std::vector<int> sweep_order_;  // [points] row indices, group after group (schedule_sweep)
+  std::vector<int> sweep_order_;         // [points] row indices, group after group (schedule_sweep)
+  std::vector<ContactRow> sweep_rows_;   // [points] rows_ in sweep order, during solve()
 
   // per sweep group [groups + 1]: where it starts in sweep_order_ (the last entry ends
   // the last group); [groups]: its part of the stopping test
