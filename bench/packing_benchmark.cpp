@@ -5,7 +5,9 @@
 // To reach sizes beyond the file's, the packing is tiled: copies of its box side
 // by side (each grain at its copy's offset, the walls between copies removed),
 // n x n x n copies for the smallest n that holds the requested count, of which the
-// `particles` grains lowest in z are kept under a top wall just above them. The
+// `particles` grains lowest in z are kept under a top wall just above them, in the
+// file's order copy after copy (a deposit's order, random in space, as in a real
+// run: sorted in space, the plain row order would sweep bottom to top). The
 // seams and the cut top are not in equilibrium: the settle steps, all six walls
 // stress-driven at sigma0, close them; then the top wall moves down at the shear
 // speed, the bottom one is fixed and the four lateral ones keep sigma0, and the
@@ -57,6 +59,7 @@ Packing tiled(const Packing& source, int particles) {
   int copies = 1;
   while (static_cast<long>(copies) * copies * copies * source.particles < particles) ++copies;
   struct Placed {
+    int copy;
     int body;
     Vec3 offset;
     double z;
@@ -67,10 +70,13 @@ Packing tiled(const Packing& source, int particles) {
       for (int k = 0; k < copies; ++k)
         for (int body = 0; body < source.particles; ++body) {
           const Vec3 offset = box.extent().cwiseProduct(Vec3(i, j, k));
-          placed.push_back({body, offset, source.scene.state.position[std::size_t(body)].z() + offset.z()});
+          placed.push_back({(i * copies + j) * copies + k, body, offset,
+                            source.scene.state.position[std::size_t(body)].z() + offset.z()});
         }
   std::stable_sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.z < b.z; });
   placed.resize(static_cast<std::size_t>(particles));
+  std::sort(placed.begin(), placed.end(),
+            [](const Placed& a, const Placed& b) { return a.copy != b.copy ? a.copy < b.copy : a.body < b.body; });
 
   Packing packing;
   packing.particles = particles;
