@@ -95,13 +95,6 @@ Packing tiled(const Packing& source, int particles) {
   return packing;
 }
 
-double smallest_diameter(const Packing& packing) {
-  double smallest = INFINITY;
-  for (int body = 0; body < packing.particles; ++body)
-    smallest = std::min(smallest, 2 * packing.scene.model.radius[std::size_t(body)]);
-  return smallest;
-}
-
 int usage() {
   std::fprintf(stderr,
                "usage: polyshear_bench packing FILE.h5 [particles >= 1, default: the file's] "
@@ -151,7 +144,7 @@ int packing_main(int argc, char** argv) {
               settle_seconds, settled_fraction);
   std::printf("loading of the timed steps     triaxial shear at %.3g m/s, strain %.2e\n", shear.velocity,
               shear.velocity * options.time_step * timed_steps / box.extent().z());
-  print_figures(totals, stepper, particles, smallest_diameter(packing));
+  print_figures(totals, stepper, particles, smallest_size(packing));
   return 0;
 }
 

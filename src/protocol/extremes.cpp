@@ -280,13 +280,6 @@ std::vector<ExtremeCase> shape_and_order_cases(double scale) {
   };
 }
 
-double smallest_size(const Packing& packing) {
-  double smallest = INFINITY;
-  for (int body = 0; body < packing.particles; ++body)
-    smallest = std::min(smallest, 2 * packing.scene.model.radius[std::size_t(body)]);
-  return smallest;
-}
-
 // E of the header: what e = 0 contacts may only dissipate.
 double mechanical_energy(const ExtremeSetup& setup) {
   const Scene& scene = setup.packing.scene;

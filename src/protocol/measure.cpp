@@ -1,6 +1,7 @@
 #include "protocol/measure.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -96,6 +97,13 @@ double mean_particle_diameter(const Packing& packing) {
   double sum = 0;
   for (int body = 0; body < packing.particles; ++body) sum += 2 * packing.scene.model.bounding_radius[std::size_t(body)];
   return sum / packing.particles;
+}
+
+double smallest_size(const Packing& packing) {
+  double smallest = INFINITY;
+  for (int body = 0; body < packing.particles; ++body)
+    smallest = std::min(smallest, 2 * packing.scene.model.radius[std::size_t(body)]);
+  return smallest;
 }
 
 double total_particle_mass(const Packing& packing) {

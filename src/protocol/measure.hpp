@@ -53,6 +53,8 @@ Coordination coordination(const Packing& packing, const MoreauJean& stepper);
 double solid_fraction(const Packing& packing);
 
 double mean_particle_diameter(const Packing& packing);
+// Smallest particle size d (twice the radius: a sphere's diameter, a polyhedron's size).
+double smallest_size(const Packing& packing);
 double total_particle_mass(const Packing& packing);
 
 // Kinetic energy of the force-bearing particles (rattlers excluded: at zero gravity

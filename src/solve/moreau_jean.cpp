@@ -426,16 +426,18 @@ void MoreauJean::schedule_sweep(double alert_distance) {
     return first % 2 == 0 ? phase_start_[1] + first / 2 : phase_start_[2] + first / 2;
   };
   // a stable counting sort of the rows by group
-  const auto points = static_cast<int>(rows_.size());
+  row_group_.resize(rows_.size());
   group_start_.assign(static_cast<std::size_t>(groups) + 1, 0);
-  sweep_order_.resize(rows_.size());
-  for (const ContactRow& row : rows_) ++group_start_[static_cast<std::size_t>(group_of(row)) + 1];
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    row_group_[k] = group_of(rows_[k]);
+    ++group_start_[static_cast<std::size_t>(row_group_[k]) + 1];
+  }
   for (int group = 0; group < groups; ++group)
     group_start_[static_cast<std::size_t>(group) + 1] += group_start_[static_cast<std::size_t>(group)];
-  std::vector<int>& next = group_next_;
-  next.assign(group_start_.begin(), group_start_.end() - 1);
-  for (int k = 0; k < points; ++k)
-    sweep_order_[static_cast<std::size_t>(next[static_cast<std::size_t>(group_of(rows_[static_cast<std::size_t>(k)]))]++)] = k;
+  group_next_.assign(group_start_.begin(), group_start_.end() - 1);
+  sweep_order_.resize(rows_.size());
+  for (std::size_t k = 0; k < rows_.size(); ++k)
+    sweep_order_[static_cast<std::size_t>(group_next_[static_cast<std::size_t>(row_group_[k])]++)] = static_cast<int>(k);
   group_changes_.resize(static_cast<std::size_t>(groups));
 }
 

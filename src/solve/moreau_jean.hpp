@@ -199,7 +199,8 @@ class MoreauJean {
   // the last group); [groups]: its part of the stopping test
   std::vector<int> group_start_;
   std::vector<SweepChange> group_changes_;
-  std::vector<int> group_next_;  // scratch of the sort
+  std::vector<int> row_group_;   // [points] scratch of the sort: each row's group
+  std::vector<int> group_next_;  // [groups] scratch of the sort: the next free place of each group
   std::array<int, 4> phase_start_{};  // first group of each parallel phase, then the serial group
   std::vector<ContactPoint> previous_contacts_;  // last step's identities
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
