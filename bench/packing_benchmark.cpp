@@ -18,12 +18,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <numeric>
-#include <string>
 #include <vector>
 
 #include "io/packing_file.hpp"
