@@ -42,14 +42,6 @@ class SweepChange {
     impulse_sum_ += delassus_nn * impulse * impulse;
     ++count_;
   }
-  // Adds another part of the same sweep (parts are merged in a fixed order, so the
-  // sums come out the same whatever the threads that made them).
-  void merge(const SweepChange& part) {
-    change_sum_ += part.change_sum_;
-    change_max_ = std::max(change_max_, part.change_max_);
-    impulse_sum_ += part.impulse_sum_;
-    count_ += part.count_;
-  }
   double value(ConvergenceNorm norm) const {
     if (change_sum_ == 0) return 0;
     if (impulse_sum_ == 0) return INFINITY;

@@ -66,7 +66,6 @@ MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
   const auto bodies = static_cast<std::size_t>(scene.body_count());
   inverse_mass_.assign(bodies, Mat3::Zero());
   inverse_inertia_.assign(bodies, Mat3::Zero());
-  moves_.assign(bodies, 0);
   start_velocity_.resize(bodies);
   start_angular_velocity_.resize(bodies);
   // each plane's opposite: the plane whose normal is the reverse of its own
@@ -94,7 +93,6 @@ StepReport MoreauJean::step() {
 
   const Clock::time_point solver_start = Clock::now();
   prepare_rows();
-  schedule_sweep(alert_distance);
   warm_start();
   StepReport report = solve();
   finish_step();
@@ -209,7 +207,6 @@ void MoreauJean::prepare_bodies() {
     const auto b = static_cast<std::size_t>(body);
     inverse_mass_[b].setZero();
     inverse_inertia_[b].setZero();
-    moves_[b] = loading.drive[b] == Drive::free || loading.drive[b] == Drive::stress;
     switch (loading.drive[b]) {
       case Drive::free: {
         const double inverse_mass = 1.0 / model.mass[b];
@@ -299,15 +296,10 @@ void MoreauJean::apply_world_impulse(const ContactRow& row, const Vec3& world) {
   const auto a = static_cast<std::size_t>(row.body_a);
   const auto b = static_cast<std::size_t>(row.body_b);
   BodyState& state = scene_.state;
-  // a body impulses do not move is not written: it may be in rows swept at the same time
-  if (moves_[b]) {
-    state.velocity[b] += inverse_mass_[b] * world;
-    state.angular_velocity[b] += inverse_inertia_[b] * row.lever_b.cross(world);
-  }
-  if (moves_[a]) {
-    state.velocity[a] -= inverse_mass_[a] * world;
-    state.angular_velocity[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
-  }
+  state.velocity[b] += inverse_mass_[b] * world;
+  state.angular_velocity[b] += inverse_inertia_[b] * row.lever_b.cross(world);
+  state.velocity[a] -= inverse_mass_[a] * world;
+  state.angular_velocity[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
 }
 
 void MoreauJean::prepare_rows() {
@@ -366,81 +358,6 @@ void MoreauJean::warm_start() {
   }
 }
 
-// The sweep order. Gauss-Seidel needs each update to see the latest velocities of
-// the bodies it touches, so two rows may be updated at once only if they share no
-// moving body. The packing is cut into slabs across its longest axis, each at least
-// as wide as a contact can reach (2 R_max + alert distance between centres), so a
-// contact's particles lie in one slab or in two neighbours, and the rows fall into
-// groups:
-//   phase 0, one group per slab s: rows between particles of s, or between one of
-//            them and a wall impulses do not move (fixed or velocity-driven);
-//   phase 1, one group per seam s|s+1, s even;  phase 2, the seams with s odd;
-//   last, swept alone: rows on a stress-driven wall (it spans every slab) and any
-//            row whose particles lie further apart (a reach the width did not bound).
-// Groups of one phase share no moving body. Each group keeps its rows in identity
-// order, so consecutive rows mostly share a body as in the plain row order. The
-// groups of a phase may run on any threads in any order: the bits are those of
-// the sweep group after group, whatever the threads. Fewer rows than a parallel
-// loop needs make one group in identity order (the plain Gauss-Seidel order: small
-// statically indeterminate stacks converge in it, not always in another).
-void MoreauJean::schedule_sweep(double alert_distance) {
-  const BodyModel& model = scene_.model;
-  const BodyState& state = scene_.state;
-  const int bodies = scene_.body_count();
-  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-  double reach = alert_distance;
-  for (int body = 0; body < bodies; ++body) {
-    const auto b = static_cast<std::size_t>(body);
-    if (scene_.loading.drive[b] != Drive::free) continue;
-    lo = lo.cwiseMin(state.position[b]);
-    hi = hi.cwiseMax(state.position[b]);
-    reach = std::max(reach, 2 * model.bounding_radius[b] + alert_distance);
-  }
-  int axis = 0;
-  const Vec3 extent = (hi - lo).cwiseMax(0.0);
-  extent.maxCoeff(&axis);
-  constexpr int most_slabs = 64;
-  const bool split = static_cast<int>(rows_.size()) >= parallel_threshold;
-  const double slabs_fit = split && reach > 0 ? std::floor(extent[axis] / reach) : 1.0;
-  const int slabs = static_cast<int>(std::clamp(std::isfinite(slabs_fit) ? slabs_fit : 1.0, 1.0, double(most_slabs)));
-  const double per_length = extent[axis] > 0 ? slabs / extent[axis] : 0;
-  auto slab_of = [&](int body) {
-    const double place = (state.position[static_cast<std::size_t>(body)][axis] - lo[axis]) * per_length;
-    return std::clamp(static_cast<int>(place), 0, slabs - 1);
-  };
-  phase_start_ = {0, slabs, slabs + slabs / 2, slabs + slabs / 2 + (slabs - 1) / 2};
-  const int serial = phase_start_[3];
-  const int groups = serial + 1;
-  auto group_of = [&](const ContactRow& row) {
-    if (!split) return serial;
-    const auto a = static_cast<std::size_t>(row.body_a), b = static_cast<std::size_t>(row.body_b);
-    const Drive drive_a = scene_.loading.drive[a], drive_b = scene_.loading.drive[b];
-    if (drive_a == Drive::stress || drive_b == Drive::stress) return serial;
-    if (drive_a != Drive::free && drive_b != Drive::free) return serial;
-    if (drive_a != Drive::free) return slab_of(row.body_b);
-    if (drive_b != Drive::free) return slab_of(row.body_a);
-    const int slab_a = slab_of(row.body_a), slab_b = slab_of(row.body_b);
-    const int first = std::min(slab_a, slab_b);
-    if (slab_a == slab_b) return slab_a;
-    if (std::abs(slab_a - slab_b) > 1) return serial;
-    return first % 2 == 0 ? phase_start_[1] + first / 2 : phase_start_[2] + first / 2;
-  };
-  // a stable counting sort of the rows by group
-  row_group_.resize(rows_.size());
-  group_start_.assign(static_cast<std::size_t>(groups) + 1, 0);
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    row_group_[k] = group_of(rows_[k]);
-    ++group_start_[static_cast<std::size_t>(row_group_[k]) + 1];
-  }
-  for (int group = 0; group < groups; ++group)
-    group_start_[static_cast<std::size_t>(group) + 1] += group_start_[static_cast<std::size_t>(group)];
-  group_next_.assign(group_start_.begin(), group_start_.end() - 1);
-  sweep_order_.resize(rows_.size());
-  for (std::size_t k = 0; k < rows_.size(); ++k)
-    sweep_order_[static_cast<std::size_t>(group_next_[static_cast<std::size_t>(row_group_[k])]++)] = static_cast<int>(k);
-  group_changes_.resize(static_cast<std::size_t>(groups));
-}
-
 StepReport MoreauJean::solve() {
   StepReport report;
   report.contact_points = static_cast<int>(rows_.size());
@@ -448,80 +365,44 @@ StepReport MoreauJean::solve() {
   report.converged = true;
   if (rows_.empty()) return report;
   const NlgsOptions& nlgs = options_.nlgs;
-  const int serial = phase_start_[3];
-  // the rows are swept from a copy in sweep order: read in memory order, they stream
-  sweep_rows_.resize(rows_.size());
-  for (std::size_t k = 0; k < rows_.size(); ++k) sweep_rows_[k] = rows_[static_cast<std::size_t>(sweep_order_[k])];
-  int sweeps = 0;
-  double residual = 0;
-  bool converged = false;
-  // every thread runs the sweep loop; the phases' groups are dealt out, the serial
-  // group and the stopping test run on one thread, and every thread reads the
-  // verdict after the barrier that ends it
-#pragma omp parallel if (static_cast<int>(rows_.size()) >= parallel_threshold)
+  report.converged = false;
   for (int sweep = 1; sweep <= nlgs.max_sweeps; ++sweep) {
-    for (int phase = 0; phase < 3; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-      for (int group = phase_start_[static_cast<std::size_t>(phase)];
-           group < phase_start_[static_cast<std::size_t>(phase) + 1]; ++group)
-        sweep_group(group);
+    SweepChange change;
+    for (ContactRow& row : rows_) {
+      const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
+      const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
+      const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+      const Mat3& delassus = row.local.delassus;
+      if (row.friction == 0) {
+        // the normal unknown only: neither tangential velocity nor tangential impulse is formed
+        const Vec3 normal_axis = row.frame.col(0);
+        const double normal_velocity = normal_axis.dot(point_b - point_a);
+        const double normal =
+            solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
+        const double difference = normal - row.impulse[0];
+        if (difference != 0) apply_world_impulse(row, difference * normal_axis);
+        change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+        row.impulse[0] = normal;
+      } else {
+        const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+        Vec3 local_velocity = velocity - delassus * row.impulse;
+        local_velocity[0] += row.bias;
+        Vec3 impulse = row.impulse;
+        solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
+        const Vec3 difference = impulse - row.impulse;
+        if (!difference.isZero(0)) apply_impulse(row, difference);
+        change.add(difference, impulse, delassus, velocity_scale_squared);
+        row.impulse = impulse;
+      }
     }
-#pragma omp single
-    {
-      sweep_group(serial);
-      SweepChange change;
-      for (const SweepChange& part : group_changes_) change.merge(part);
-      sweeps = sweep;
-      residual = change.value(nlgs.norm);
-      converged = residual <= nlgs.tolerance;
+    report.sweeps = sweep;
+    report.residual = change.value(nlgs.norm);
+    if (report.residual <= nlgs.tolerance) {
+      report.converged = true;
+      break;
     }
-    if (converged) break;
   }
-  for (std::size_t k = 0; k < rows_.size(); ++k)
-    rows_[static_cast<std::size_t>(sweep_order_[k])].impulse = sweep_rows_[k].impulse;
-  report.sweeps = sweeps;
-  report.residual = residual;
-  report.converged = converged;
   return report;
-}
-
-// One Gauss-Seidel pass over a group's rows. The change is summed in a local, and
-// the row update is written out here rather than called: through a reference or a
-// call, the compiler must store and reload the sums at every row (the body updates
-// could alias them), which cost 15 % of a sweep.
-void MoreauJean::sweep_group(int group) {
-  const LocalSolverOptions& local_options = options_.nlgs.local;
-  SweepChange change;
-  const int end = group_start_[static_cast<std::size_t>(group) + 1];
-  for (int k = group_start_[static_cast<std::size_t>(group)]; k < end; ++k) {
-    ContactRow& row = sweep_rows_[static_cast<std::size_t>(k)];
-    const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
-    const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
-    const Mat3& delassus = row.local.delassus;
-    if (row.friction == 0) {
-      // the normal unknown only: neither tangential velocity nor tangential impulse is formed
-      const Vec3 normal_axis = row.frame.col(0);
-      const double normal_velocity = normal_axis.dot(point_b - point_a);
-      const double normal =
-          solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
-      const double difference = normal - row.impulse[0];
-      if (difference != 0) apply_world_impulse(row, difference * normal_axis);
-      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
-      row.impulse[0] = normal;
-    } else {
-      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
-      Vec3 local_velocity = velocity - delassus * row.impulse;
-      local_velocity[0] += row.bias;
-      Vec3 impulse = row.impulse;
-      solve_coulomb_contact(row.local, local_velocity, row.friction, local_options, impulse);
-      const Vec3 difference = impulse - row.impulse;
-      if (!difference.isZero(0)) apply_impulse(row, difference);
-      change.add(difference, impulse, delassus, velocity_scale_squared);
-      row.impulse = impulse;
-    }
-  }
-  group_changes_[static_cast<std::size_t>(group)] = change;
 }
 
 void MoreauJean::finish_step() {

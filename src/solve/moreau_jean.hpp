@@ -32,10 +32,6 @@
 // Overlaps already present are not pushed apart (that would inject energy); each
 // impact at speed u overlaps by (1 - theta) h |u| at most, nothing for theta = 1.
 //
-// The NLGS sweeps the rows in groups that share no moving body, slab by slab across
-// the packing (schedule_sweep); the groups of one phase run on the threads, and the
-// order, hence every bit of the result, is the same whatever the thread count.
-//
 // Nothing is allocated inside step() once the contact and grid-cell counts have
 // peaked (vectors keep their capacity).
 #include <array>
@@ -152,10 +148,8 @@ class MoreauJean {
   void prepare_bodies();
   void limit_wall_speeds();
   void prepare_rows();
-  void schedule_sweep(double alert_distance);
   void warm_start();
   StepReport solve();
-  void sweep_group(int group);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -178,7 +172,6 @@ class MoreauJean {
   std::vector<int> opposite_wall_;     // planes: the plane facing it (reverse normal), else -1
   std::vector<Mat3> inverse_mass_;     // linear: I/m free, n n^T/m stress wall, 0 otherwise
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
-  std::vector<std::uint8_t> moves_;    // 1: impulses change its velocity (free bodies, stress walls)
   std::vector<Vec3> start_velocity_;
   std::vector<Vec3> start_angular_velocity_;
 
@@ -192,16 +185,6 @@ class MoreauJean {
   // per contact point [points]
   std::vector<ContactPoint> contacts_;
   std::vector<ContactRow> rows_;
-  std::vector<int> sweep_order_;         // [points] row indices, group after group (schedule_sweep)
-  std::vector<ContactRow> sweep_rows_;   // [points] rows_ in sweep order, during solve()
-
-  // per sweep group [groups + 1]: where it starts in sweep_order_ (the last entry ends
-  // the last group); [groups]: its part of the stopping test
-  std::vector<int> group_start_;
-  std::vector<SweepChange> group_changes_;
-  std::vector<int> row_group_;   // [points] scratch of the sort: each row's group
-  std::vector<int> group_next_;  // [groups] scratch of the sort: the next free place of each group
-  std::array<int, 4> phase_start_{};  // first group of each parallel phase, then the serial group
   std::vector<ContactPoint> previous_contacts_;  // last step's identities
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
 };
