@@ -4,7 +4,7 @@ the same packing, the order alternating between repeats (AB BA AB ...) so that a
 change of load on a shared machine hits every variant alike.
 
   tools/bench_compare.py --repeats 3 --args "packing results/default/S2/compress.h5 10000 20 10" \
-      serial=/tmp/old/polyshear_bench:2 slabs=build/polyshear_bench:2 slabs-1=build/polyshear_bench:1
+      old=/tmp/old/polyshear_bench:2 new=build/polyshear_bench:2 new-1=build/polyshear_bench:1
 
 Each variant is NAME=BINARY:THREADS. Prints, per variant, the median and every value
 of s per particle-step, the median s per contact-point sweep and the sweeps per step.
