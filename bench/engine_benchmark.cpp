@@ -19,7 +19,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,6 +40,7 @@ namespace {
 
 using namespace polyshear;
 using bench::print_figures;
+using bench::settle;
 using bench::time_steps;
 using bench::Totals;
 
@@ -295,10 +295,7 @@ int main(int argc, char** argv) {
   options.wall_speed_limit = 1.0;  // impacts overlap by 1e-4 m at most
   MoreauJean stepper(scene, options);
 
-  const auto settle_start = std::chrono::steady_clock::now();
-  for (int step = 0; step < settle_steps; ++step) stepper.step();
-  const double settle_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - settle_start).count();
+  const double settle_seconds = settle(stepper, settle_steps);
 
   const Totals totals = time_steps(stepper, timed_steps);
   std::printf("grains                         %s\n", polyhedra ? "polyhedra (library of 200)" : "spheres");

@@ -17,7 +17,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -122,10 +121,7 @@ int packing_main(int argc, char** argv) {
   const ShearParams shear;
   start_compression(packing, compression);
   MoreauJean stepper(packing.scene, options);
-  const auto settle_start = std::chrono::steady_clock::now();
-  for (int step = 0; step < settle_steps; ++step) stepper.step();
-  const double settle_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - settle_start).count();
+  const double settle_seconds = settle(stepper, settle_steps);
   const double settled_fraction = solid_fraction(packing);
 
   start_shear(packing, shear);

@@ -19,6 +19,12 @@ long pairs_of(const std::vector<ContactPoint>& points) {
 
 }  // namespace
 
+double settle(MoreauJean& stepper, int steps) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int step = 0; step < steps; ++step) stepper.step();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 Totals time_steps(MoreauJean& stepper, int steps) {
   Totals totals;
   totals.steps = steps;

@@ -19,6 +19,9 @@ struct Totals {
   long rebuilds = 0;       // broad-phase rebuilds
 };
 
+// Steps `stepper` `steps` times before the timed ones; returns their wall-clock seconds.
+double settle(MoreauJean& stepper, int steps);
+
 // Steps `stepper` `steps` times and adds up what each step reports.
 Totals time_steps(MoreauJean& stepper, int steps);
 
