@@ -87,7 +87,7 @@ Packing tiled(const Packing& source, int particles) {
     top = std::max(top, grain.z + source.scene.model.bounding_radius[std::size_t(grain.body)]);
   }
   const Vec3 hi(box.lo.x() + copies * box.extent().x(), box.lo.y() + copies * box.extent().y(), top);
-  add_weighted_box_walls(packing, box.lo, hi, 1.0, wall_material);
+  add_weighted_box_walls(packing, box.lo, hi, DepositParams{}.wall_mass_factor, wall_material);
   return packing;
 }
 
