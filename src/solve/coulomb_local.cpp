@@ -177,7 +177,8 @@ int solve_coulomb_contact(const LocalBlock& block, const Vec3& free_velocity, do
 Vec3 project_on_cone(const Vec3& impulse, double friction) {
   const double normal = impulse[0];
   const double tangent = impulse.tail<2>().norm();
-  if (tangent <= friction * normal) return impulse;
+  // normal >= 0 first: with mu = 0 a purely normal pull has tangent = 0 = mu r_n
+  if (normal >= 0 && tangent <= friction * normal) return impulse;
   if (friction * tangent <= -normal) return Vec3::Zero();
   const double projected_normal = (normal + friction * tangent) / (1 + friction * friction);
   Vec3 projected;

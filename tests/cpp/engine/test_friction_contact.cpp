@@ -67,6 +67,8 @@ TEST(ConeProjection, CoversTheThreeCases) {
   EXPECT_NEAR(onto[0], (1 + 0.5 * 2) / 1.25, 1e-15);
   EXPECT_NEAR(onto[1], 0.5 * onto[0], 1e-15);
   EXPECT_EQ(project_on_cone(Vec3(2, 1, 0), 0), Vec3(2, 0, 0));                  // frictionless ray
+  EXPECT_EQ(project_on_cone(Vec3(-2, 0, 0), 0), Vec3::Zero());                  // a pull, off the ray
+  EXPECT_EQ(project_on_cone(Vec3(-2, 0, 0), 0.5), Vec3::Zero());
 }
 
 // W = I: sticking gives r = -q (u = 0); sliding r_n = -q_n, r_t = -mu r_n q_t/|q_t|,
