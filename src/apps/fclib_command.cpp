@@ -6,7 +6,7 @@
 
 #include "apps/commands.hpp"
 #include "io/fclib_file.hpp"
-#include "solve/natural_map_solve.hpp"
+#include "solve/friction_contact.hpp"
 
 namespace polyshear::apps {
 namespace {
@@ -18,16 +18,19 @@ struct FclibOptions {
   Criterion criterion = Criterion::natural;
   double tolerance = 1e-6;
   int max_sweeps = 2000;
+  SweepMethod method = SweepMethod::gauss_seidel;
+  double relaxation = 1;
   bool json = false;
 };
 
 FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options, Eigen::VectorXd& r) {
-  if (options.criterion == Criterion::natural)
-    return solve_to_natural_map_residual(problem, options.tolerance, options.max_sweeps, r);
   NlgsOptions nlgs;
-  nlgs.norm = options.criterion == Criterion::quad ? ConvergenceNorm::quad : ConvergenceNorm::maxm;
+  nlgs.norm = options.criterion == Criterion::maxm ? ConvergenceNorm::maxm : ConvergenceNorm::quad;
   nlgs.tolerance = options.tolerance;
   nlgs.max_sweeps = options.max_sweeps;
+  nlgs.method = options.method;
+  nlgs.relaxation = options.relaxation;
+  if (options.criterion == Criterion::natural) return solve_to_natural_map_residual(problem, nlgs, r);
   return solve_friction_contact(problem, nlgs, r);
 }
 
@@ -42,6 +45,8 @@ void run_fclib(const FclibOptions& options) {
     nlohmann::ordered_json report = {{"file", options.path},
                                      {"contacts", problem.contacts},
                                      {"criterion", criterion},
+                                     {"method", options.method == SweepMethod::nncg ? "nncg" : "gs"},
+                                     {"omega", options.relaxation},
                                      {"tolerance", options.tolerance},
                                      {"converged", outcome.converged},
                                      {"sweeps", outcome.sweeps},
@@ -81,6 +86,16 @@ void add_fclib_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--max-sweeps", options->max_sweeps, "sweep cap")
       ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  const std::map<std::string, SweepMethod> methods{{"gs", SweepMethod::gauss_seidel}, {"nncg", SweepMethod::nncg}};
+  command
+      ->add_option("--method", options->method,
+                   "gs: Gauss-Seidel sweeps; nncg: the same sweeps combined by nonsmooth nonlinear conjugate "
+                   "gradients (Silcowitz et al. 2010)")
+      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
+      ->capture_default_str();
+  command->add_option("--omega", options->relaxation, "over-relaxation of each contact's update, in (0, 2)")
+      ->check(CLI::Range(0.01, 1.99))
       ->capture_default_str();
   command->add_flag("--json", options->json,
                     "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");

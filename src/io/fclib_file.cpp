@@ -47,7 +47,49 @@ Eigen::SparseMatrix<double> read_sparse(const h5::Group& group) {
   return matrix;
 }
 
+void write_sparse(const h5::Group& group, const Eigen::SparseMatrix<double>& matrix) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rows = matrix;
+  rows.makeCompressed();
+  const auto nonzeros = static_cast<std::int32_t>(rows.nonZeros());
+  const std::vector<std::int32_t> offsets(rows.outerIndexPtr(), rows.outerIndexPtr() + rows.rows() + 1);
+  const std::vector<std::int32_t> columns(rows.innerIndexPtr(), rows.innerIndexPtr() + nonzeros);
+  const std::vector<double> values(rows.valuePtr(), rows.valuePtr() + nonzeros);
+  group.write("m", std::vector<std::int32_t>{static_cast<std::int32_t>(rows.rows())}, {1});
+  group.write("n", std::vector<std::int32_t>{static_cast<std::int32_t>(rows.cols())}, {1});
+  group.write("nz", std::vector<std::int32_t>{-2}, {1});
+  group.write("nzmax", std::vector<std::int32_t>{nonzeros}, {1});
+  group.write("p", offsets, {offsets.size()});
+  group.write("i", columns, {columns.size()});
+  group.write("x", values, {values.size()});
+}
+
+void write_pair(const h5::Group& group, const FrictionContactProblem& problem, const Eigen::VectorXd& r) {
+  const Eigen::VectorXd u = problem.W * r + problem.q;
+  group.write("r", std::vector<double>(r.data(), r.data() + r.size()), {hsize_t(r.size())});
+  group.write("u", std::vector<double>(u.data(), u.data() + u.size()), {hsize_t(u.size())});
+}
+
 }  // namespace
+
+void write_fclib_problem(const std::filesystem::path& path, const FrictionContactProblem& problem,
+                         const Eigen::VectorXd& guess, const Eigen::VectorXd& solution) {
+  auto file = h5::File::create(path, "fclib");
+  const auto root = file.root();
+  const auto local = root.create_group("fclib_local");
+  write_sparse(local.create_group("W"), problem.W);
+  const auto vectors = local.create_group("vectors");
+  vectors.write("q", std::vector<double>(problem.q.data(), problem.q.data() + problem.q.size()), {hsize_t(problem.q.size())});
+  vectors.write("mu", std::vector<double>(problem.mu.data(), problem.mu.data() + problem.mu.size()),
+                {hsize_t(problem.mu.size())});
+  local.write("spacedim", std::vector<std::int32_t>{3}, {1});
+  if (guess.size() > 0) {
+    const auto guesses = root.create_group("guesses");
+    guesses.write("number_of_guesses", std::vector<std::int32_t>{1}, {1});
+    write_pair(guesses.create_group("1"), problem, guess);
+  }
+  if (solution.size() > 0) write_pair(root.create_group("solution"), problem, solution);
+  file.commit();
+}
 
 FrictionContactProblem read_fclib_problem(const std::filesystem::path& path) {
   auto file = h5::File::open_foreign(path);

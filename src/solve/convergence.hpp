@@ -20,12 +20,23 @@ namespace polyshear {
 
 enum class ConvergenceNorm { quad, maxm };
 
+// How the sweeps are combined (moreau_jean.hpp says the maths of each):
+//   gauss_seidel  plain sweeps, each contact solved with the others frozen;
+//   nncg          the same sweeps, each followed by a conjugate-direction step
+//                 (Silcowitz, Niebe & Erleben 2010), restarted when it stops paying.
+enum class SweepMethod { gauss_seidel, nncg };
+
 struct NlgsOptions {
   ConvergenceNorm norm = ConvergenceNorm::quad;
   double tolerance = 1.666e-4;
   // A capped NLGS carries forces a finite number of contacts per step (Unger et al.
   // 2002): the cap must exceed the number of contact layers across the sample.
   int max_sweeps = 1000;
+  SweepMethod method = SweepMethod::gauss_seidel;
+  // Over-relaxation omega of each contact's update, r <- proj_K(r + omega (r_gs - r)), in (0, 2).
+  double relaxation = 1;
+  // Every second sweep runs the rows backwards.
+  bool symmetric = false;
   LocalSolverOptions local;
 };
 
@@ -42,6 +53,8 @@ class SweepChange {
     impulse_sum_ += delassus_nn * impulse * impulse;
     ++count_;
   }
+  // sum_c |dr_c|_W^2 over the contacts whose change is above rounding
+  double change_squared() const { return change_sum_; }
   double value(ConvergenceNorm norm) const {
     if (change_sum_ == 0) return 0;
     if (impulse_sum_ == 0) return INFINITY;

@@ -51,53 +51,122 @@ NaturalMapResidual natural_map_residual(const FrictionContactProblem& problem, c
   return residual;
 }
 
-FrictionContactResult solve_friction_contact(const FrictionContactProblem& problem, const NlgsOptions& options,
-                                             Eigen::VectorXd& r_inout) {
-  check_shapes(problem);
-  const auto start = std::chrono::steady_clock::now();
-  const int n = problem.contacts;
-  if (r_inout.size() != 3 * n) r_inout = Eigen::VectorXd::Zero(3 * n);
-  const RowMajorMatrix W = problem.W;
-  std::vector<LocalBlock> blocks(static_cast<std::size_t>(n));
-  for (int contact = 0; contact < n; ++contact) {
-    Mat3 block = Mat3::Zero();
-    for (int k = 0; k < 3; ++k)
-      for (RowMajorMatrix::InnerIterator entry(W, 3 * contact + k); entry; ++entry)
-        if (entry.col() / 3 == contact) block(k, entry.col() % 3) = entry.value();
-    blocks[static_cast<std::size_t>(contact)] = local_block(block);
+namespace {
+
+// The NLGS of the engine on an assembled problem: W copied row-major once, each
+// contact's diagonal block and its local solver set-up kept, the sweeps and NNCG's
+// conjugate step as in MoreauJean (moreau_jean.cpp says the maths), with u_i read
+// from W r + q instead of from body velocities.
+class AssembledNlgs {
+ public:
+  AssembledNlgs(const FrictionContactProblem& problem, const NlgsOptions& options)
+      : problem_(problem), options_(options), W_(problem.W) {
+    const int n = problem.contacts;
+    blocks_.resize(static_cast<std::size_t>(n));
+    for (int contact = 0; contact < n; ++contact) {
+      Mat3 block = Mat3::Zero();
+      for (int k = 0; k < 3; ++k)
+        for (RowMajorMatrix::InnerIterator entry(W_, 3 * contact + k); entry; ++entry)
+          if (entry.col() / 3 == contact) block(k, entry.col() % 3) = entry.value();
+      blocks_[static_cast<std::size_t>(contact)] = local_block(block);
+    }
+    change_ = Eigen::VectorXd::Zero(3 * n);
+    direction_ = Eigen::VectorXd::Zero(3 * n);
   }
 
-  FrictionContactResult result;
-  result.converged = n == 0;
-  for (int sweep = 1; sweep <= options.max_sweeps && n > 0; ++sweep) {
+  SweepChange sweep(Eigen::VectorXd& r) {
     SweepChange change;
-    for (int contact = 0; contact < n; ++contact) {
-      const LocalBlock& local = blocks[static_cast<std::size_t>(contact)];
+    const double omega = options_.relaxation;
+    for (int contact = 0; contact < problem_.contacts; ++contact) {
+      const LocalBlock& local = blocks_[static_cast<std::size_t>(contact)];
       const Mat3& block = local.delassus;
       if (!(block(0, 0) > 0)) continue;  // a contact that nothing can move carries no impulse
-      const Vec3 impulse = r_inout.segment<3>(3 * contact);
-      const Vec3 local_velocity = contact_velocity(W, problem.q, r_inout, contact) - block * impulse;
-      const double friction = problem.mu[contact];
+      const Vec3 impulse = r.segment<3>(3 * contact);
+      const Vec3 local_velocity = contact_velocity(W_, problem_.q, r, contact) - block * impulse;
+      const double friction = problem_.mu[contact];
       Vec3 next = Vec3::Zero();
       if (friction == 0) {
         next[0] = solve_normal_contact(block(0, 0), local_velocity[0]);
       } else {
         next = impulse;
-        solve_coulomb_contact(local, local_velocity, friction, options.local, next);
+        solve_coulomb_contact(local, local_velocity, friction, options_.local, next);
       }
-      change.add(next - impulse, next, block, problem.q.segment<3>(3 * contact).squaredNorm());
-      r_inout.segment<3>(3 * contact) = next;
+      if (omega != 1) next = project_on_cone(impulse + omega * (next - impulse), friction);
+      change.add(next - impulse, next, block, problem_.q.segment<3>(3 * contact).squaredNorm());
+      change_.segment<3>(3 * contact) = next - impulse;
+      r.segment<3>(3 * contact) = next;
     }
+    return change;
+  }
+
+  // r += beta p, p = beta p + dr; beta > 1: p = 0 (restart)
+  void conjugate_step(double beta, Eigen::VectorXd& r) {
+    if (beta > 1) {
+      direction_.setZero();
+      return;
+    }
+    direction_ *= beta;
+    r += direction_;
+    direction_ += change_;
+  }
+
+ private:
+  const FrictionContactProblem& problem_;
+  const NlgsOptions& options_;
+  const RowMajorMatrix W_;
+  std::vector<LocalBlock> blocks_;
+  Eigen::VectorXd change_;     // dr of the last sweep
+  Eigen::VectorXd direction_;  // NNCG's p
+};
+
+// Sweeps until `done(change)` or the cap; NNCG's step between sweeps, never after the last.
+template <typename Done>
+FrictionContactResult sweep_until(const FrictionContactProblem& problem, const NlgsOptions& options,
+                                  Eigen::VectorXd& r_inout, Done done) {
+  check_shapes(problem);
+  const auto start = std::chrono::steady_clock::now();
+  const int n = problem.contacts;
+  if (r_inout.size() != 3 * n) r_inout = Eigen::VectorXd::Zero(3 * n);
+  AssembledNlgs nlgs(problem, options);
+  FrictionContactResult result;
+  result.converged = n == 0;
+  double previous_change = 0;
+  for (int sweep = 1; sweep <= options.max_sweeps && n > 0 && !result.converged; ++sweep) {
+    const SweepChange change = nlgs.sweep(r_inout);
     result.sweeps = sweep;
     result.sweep_change = change.value(options.norm);
-    if (result.sweep_change <= options.tolerance) {
-      result.converged = true;
-      break;
+    result.converged = done(result);
+    if (!result.converged && options.method == SweepMethod::nncg) {
+      nlgs.conjugate_step(sweep == 1 || previous_change == 0 ? 0 : change.change_squared() / previous_change, r_inout);
+      previous_change = change.change_squared();
     }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.residual = natural_map_residual(problem, r_inout);
   return result;
+}
+
+}  // namespace
+
+FrictionContactResult solve_friction_contact(const FrictionContactProblem& problem, const NlgsOptions& options,
+                                             Eigen::VectorXd& r_inout) {
+  return sweep_until(problem, options, r_inout,
+                     [&](const FrictionContactResult& result) { return result.sweep_change <= options.tolerance; });
+}
+
+FrictionContactResult solve_to_natural_map_residual(const FrictionContactProblem& problem, const NlgsOptions& options,
+                                                    Eigen::VectorXd& r_inout) {
+  if (r_inout.size() == 3 * problem.contacts &&
+      natural_map_residual(problem, r_inout).relative_to_one_plus_q <= options.tolerance) {
+    FrictionContactResult result;
+    result.converged = true;
+    result.residual = natural_map_residual(problem, r_inout);
+    return result;
+  }
+  return sweep_until(problem, options, r_inout, [&](FrictionContactResult& result) {
+    result.residual = natural_map_residual(problem, r_inout);
+    return result.residual.relative_to_one_plus_q <= options.tolerance;
+  });
 }
 
 }  // namespace polyshear

@@ -38,9 +38,16 @@ struct FrictionContactResult {
   NaturalMapResidual residual;   // of the returned r
 };
 
-// Nonlinear Gauss-Seidel from the impulses in r_inout (warm start; zeros for a cold
-// one), in contact order, until the NlgsOptions sweep test holds or max_sweeps.
+// Nonlinear Gauss-Seidel (or NNCG, options.method) from the impulses in r_inout
+// (warm start; zeros for a cold one), in contact order, until the NlgsOptions sweep
+// test holds or max_sweeps.
 FrictionContactResult solve_friction_contact(const FrictionContactProblem& problem, const NlgsOptions& options,
                                              Eigen::VectorXd& r_inout);
+
+// The same sweeps stopped by fclib's measure instead of the sweep test: the
+// natural-map residual over (1 + |q|) <= options.tolerance, evaluated after every
+// sweep; the reported time includes those evaluations.
+FrictionContactResult solve_to_natural_map_residual(const FrictionContactProblem& problem, const NlgsOptions& options,
+                                                    Eigen::VectorXd& r_inout);
 
 }  // namespace polyshear

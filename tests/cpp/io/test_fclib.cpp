@@ -4,7 +4,7 @@
 
 #include "io/fclib_file.hpp"
 #include "io/h5.hpp"
-#include "solve/natural_map_solve.hpp"
+#include "solve/friction_contact.hpp"
 
 namespace polyshear {
 namespace {
@@ -16,7 +16,10 @@ const fs::path shared_fclib = fs::path(POLYSHEAR_SHARED_DIR) / "fclib";
 FrictionContactResult solve_stored(const std::string& name, double tolerance, int max_sweeps) {
   auto problem = read_fclib_problem(shared_fclib / name);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
-  return solve_to_natural_map_residual(problem, tolerance, max_sweeps, r);
+  NlgsOptions options;
+  options.tolerance = tolerance;
+  options.max_sweeps = max_sweeps;
+  return solve_to_natural_map_residual(problem, options, r);
 }
 
 TEST(Fclib, LmgcPolyhedraBoxReaches1e6Within2000Sweeps) {
@@ -32,6 +35,25 @@ TEST(Fclib, CapsulePileReaches1e4) {
   auto result = solve_stored("Capsules-i125-1213.hdf5", 1e-4, 2000);
   EXPECT_TRUE(result.converged);
   EXPECT_LE(result.residual.relative_to_one_plus_q, 1e-4);
+}
+
+// The LMGC90 box of the shared fclib problems, from zero: NNCG reaches 1e-8 in
+// fewer sweeps than Gauss-Seidel (measured: 232 against 815).
+TEST(Fclib, NncgNeedsFewerSweepsOnTheLmgcBox) {
+  const FrictionContactProblem problem = read_fclib_problem(shared_fclib / "LMGC_100_PR_PerioBox-i00361-60-03000.hdf5");
+  int sweeps[2] = {0, 0};
+  for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg}) {
+    NlgsOptions options;
+    options.method = method;
+    options.tolerance = 1e-8;
+    options.max_sweeps = 5000;
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
+    const FrictionContactResult result = solve_to_natural_map_residual(problem, options, r);
+    ASSERT_TRUE(result.converged);
+    EXPECT_LE(result.residual.relative_to_one_plus_q, 1e-8);
+    sweeps[method == SweepMethod::nncg] = result.sweeps;
+  }
+  EXPECT_LT(sweeps[1], sweeps[0] / 2);
 }
 
 // A 2-contact problem written in each of fclib's three sparse storages must read
