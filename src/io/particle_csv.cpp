@@ -318,6 +318,7 @@ const SeriesColumn series_columns[] = {
     {"kinetic_energy", [](const SeriesRow& r) { return r.kinetic_energy; }},
     {"sweeps", [](const SeriesRow& r) { return double(r.sweeps); }},
     {"residual", [](const SeriesRow& r) { return r.residual; }},
+    {"natural_residual", [](const SeriesRow& r) { return r.natural_residual; }},
     {"inertial_number", [](const SeriesRow& r) { return r.inertial_number; }},
     {"largest_overlap", [](const SeriesRow& r) { return r.largest_overlap; }},
     {"vertical_strain", [](const SeriesRow& r) { return r.vertical_strain; }},

@@ -2,7 +2,9 @@
 
 #include "io/run_memory.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace polyshear {
 namespace {
@@ -33,8 +35,10 @@ const ScalarColumn scalar_columns[] = {
     POLYSHEAR_COLUMN(epsq),   POLYSHEAR_COLUMN(p),              POLYSHEAR_COLUMN(q),
     POLYSHEAR_COLUMN(z),      POLYSHEAR_COLUMN(kinetic_energy), POLYSHEAR_COLUMN(sweeps),
     POLYSHEAR_COLUMN(residual), POLYSHEAR_COLUMN(inertial_number), POLYSHEAR_COLUMN(largest_overlap),
-    POLYSHEAR_COLUMN(vertical_strain),
+    POLYSHEAR_COLUMN(vertical_strain), POLYSHEAR_COLUMN(natural_residual),
 };
+// columns a file may lack because it was written before they existed: read as NaN
+bool added_later(const char* name) { return std::string(name) == "natural_residual"; }
 #undef POLYSHEAR_COLUMN
 
 void write_series(const h5::Group& root, const std::vector<SeriesRow>& rows) {
@@ -61,6 +65,10 @@ std::vector<SeriesRow> read_series(const h5::Group& root) {
   const auto n = static_cast<std::size_t>(group.int_attribute("rows"));
   std::vector<SeriesRow> rows(n);
   for (const auto& c : scalar_columns) {
+    if (added_later(c.name) && !group.has(c.name)) {
+      for (auto& row : rows) c.set(row, std::nan(""));
+      continue;
+    }
     auto values = group.read_doubles(c.name);
     if (values.size() != n) throw h5::Error(group.where(c.name) + ": one value per row expected");
     for (std::size_t k = 0; k < n; ++k) c.set(rows[k], values[k]);

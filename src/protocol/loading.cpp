@@ -120,6 +120,7 @@ SeriesRow measure_shear(const Packing& packing, const MoreauJean& stepper, const
   row.kinetic_energy = kinetic_energy(packing.scene);
   row.sweeps = report.sweeps;
   row.residual = report.residual;
+  row.natural_residual = report.natural_residual;
   // I = (dH/dt / H) sqrt(m / (d p)) (eq. 3) with m the mean particle mass: the paper
   // says "total mass", but only a particle's mass gives its I ~ 1e-3 (GDR MiDi's
   // I = strain rate x d / sqrt(p / density))

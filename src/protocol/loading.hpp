@@ -100,7 +100,8 @@ struct SeriesRow {
   double z = 0;
   double kinetic_energy = 0;  // J
   int sweeps = 0;
-  double residual = 0;
+  double residual = 0;          // the NLGS stopping test's measure
+  double natural_residual = 0;  // the step's natural-map residual over 1 + |q| (NaN in files made before it)
   double inertial_number = 0;
   double largest_overlap = 0;  // m
   double vertical_strain = 0;  // dH/H0

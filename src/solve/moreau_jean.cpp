@@ -46,6 +46,8 @@ StepOptions resolved(const Scene& scene, StepOptions options) {
   if (!(options.theta >= 0.5 && options.theta <= 1)) throw std::invalid_argument("theta must lie in [0.5, 1]");
   if (!(options.time_step > 0)) throw std::invalid_argument("time step must be positive");
   if (!(options.wall_speed_limit > 0)) throw std::invalid_argument("the wall speed limit must be positive");
+  if (!(options.nlgs.relaxation > 0 && options.nlgs.relaxation < 2))
+    throw std::invalid_argument("the NLGS relaxation must lie in (0, 2)");
   double smallest_radius = INFINITY;
   for (std::size_t body = 0; body < scene.model.shape.size(); ++body)
     if (scene.model.shape[body] != ShapeKind::plane)
@@ -337,6 +339,7 @@ void MoreauJean::prepare_rows() {
                    ? contact.gap / (theta * h)
                    : restitution * std::min(start_normal, 0.0) + (1 - theta) / theta * std::max(start_normal, 0.0);
     row.impulse.setZero();
+    row.direction.setZero();
   }
 }
 
@@ -358,51 +361,125 @@ void MoreauJean::warm_start() {
   }
 }
 
+// The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
+// over the rows (every second one backwards when symmetric), then with nncg the
+// conjugate step. The test is taken on the Gauss-Seidel change alone, so a step ends
+// on a sweep, with every impulse in its cone.
 StepReport MoreauJean::solve() {
   StepReport report;
   report.contact_points = static_cast<int>(rows_.size());
   for (const ContactRow& row : rows_) report.unknowns += row.friction == 0 ? 1 : 3;
   report.converged = true;
+  if (trace_ != nullptr) trace_->clear();
   if (rows_.empty()) return report;
   const NlgsOptions& nlgs = options_.nlgs;
   report.converged = false;
-  for (int sweep = 1; sweep <= nlgs.max_sweeps; ++sweep) {
-    SweepChange change;
-    for (ContactRow& row : rows_) {
-      const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
-      const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-      const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
-      const Mat3& delassus = row.local.delassus;
-      if (row.friction == 0) {
-        // the normal unknown only: neither tangential velocity nor tangential impulse is formed
-        const Vec3 normal_axis = row.frame.col(0);
-        const double normal_velocity = normal_axis.dot(point_b - point_a);
-        const double normal =
-            solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
-        const double difference = normal - row.impulse[0];
-        if (difference != 0) apply_world_impulse(row, difference * normal_axis);
-        change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
-        row.impulse[0] = normal;
-      } else {
-        const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
-        Vec3 local_velocity = velocity - delassus * row.impulse;
-        local_velocity[0] += row.bias;
-        Vec3 impulse = row.impulse;
-        solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
-        const Vec3 difference = impulse - row.impulse;
-        if (!difference.isZero(0)) apply_impulse(row, difference);
-        change.add(difference, impulse, delassus, velocity_scale_squared);
-        row.impulse = impulse;
-      }
-    }
-    report.sweeps = sweep;
+  double previous_change = 0;
+  double traced_seconds = 0;
+  Clock::time_point sweeps_start = Clock::now();
+  for (int sweep_count = 1; sweep_count <= nlgs.max_sweeps; ++sweep_count) {
+    const SweepChange change = sweep(nlgs.symmetric && sweep_count % 2 == 0);
+    report.sweeps = sweep_count;
     report.residual = change.value(nlgs.norm);
+    if (trace_ != nullptr) {
+      traced_seconds += seconds_since(sweeps_start);
+      trace_->push_back({sweep_count, traced_seconds, natural_map_residual()});
+      sweeps_start = Clock::now();
+    }
     if (report.residual <= nlgs.tolerance) {
       report.converged = true;
       break;
     }
+    if (nlgs.method == SweepMethod::nncg) {
+      const double change_squared = change.change_squared();
+      conjugate_step(sweep_count == 1 || previous_change == 0 ? 0 : change_squared / previous_change);
+      previous_change = change_squared;
+    }
   }
+  report.natural_residual = natural_map_residual();
   return report;
+}
+
+// One Gauss-Seidel pass: each row solved exactly with the others frozen, from the
+// velocity the bodies have now minus its own impulse's part,
+//   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
+// then over-relaxed, r <- proj_K(r + omega (r_gs - r)) (omega = 1: r_gs), and the
+// change applied to both bodies at once.
+SweepChange MoreauJean::sweep(bool backward) {
+  const NlgsOptions& nlgs = options_.nlgs;
+  const double omega = nlgs.relaxation;
+  const auto count = static_cast<std::ptrdiff_t>(rows_.size());
+  SweepChange change;
+  for (std::ptrdiff_t index = 0; index < count; ++index) {
+    ContactRow& row = rows_[static_cast<std::size_t>(backward ? count - 1 - index : index)];
+    const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
+    const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
+    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+    const Mat3& delassus = row.local.delassus;
+    if (row.friction == 0) {
+      // the normal unknown only: neither tangential velocity nor tangential impulse is formed
+      const Vec3 normal_axis = row.frame.col(0);
+      const double normal_velocity = normal_axis.dot(point_b - point_a);
+      double normal =
+          solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
+      if (omega != 1) normal = std::max(0.0, row.impulse[0] + omega * (normal - row.impulse[0]));
+      const double difference = normal - row.impulse[0];
+      if (difference != 0) apply_world_impulse(row, difference * normal_axis);
+      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+      row.impulse[0] = normal;
+      row.sweep_change = Vec3(difference, 0, 0);
+    } else {
+      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+      Vec3 local_velocity = velocity - delassus * row.impulse;
+      local_velocity[0] += row.bias;
+      Vec3 impulse = row.impulse;
+      solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
+      if (omega != 1) impulse = project_on_cone(row.impulse + omega * (impulse - row.impulse), row.friction);
+      const Vec3 difference = impulse - row.impulse;
+      if (!difference.isZero(0)) apply_impulse(row, difference);
+      change.add(difference, impulse, delassus, velocity_scale_squared);
+      row.impulse = impulse;
+      row.sweep_change = difference;
+    }
+  }
+  return change;
+}
+
+// NNCG's conjugate step (Silcowitz, Niebe & Erleben 2010). A sweep maps r_k to
+// r_k + dr_k, so -dr_k is a preconditioned gradient of the problem, and successive
+// sweeps are combined as Fletcher-Reeves combines gradients:
+//   beta_k = |dr_k|^2 / |dr_{k-1}|^2    (each contact's W norm, as the stopping test)
+//   beta_k <= 1:  r += beta_k p_{k-1},  p_k = beta_k p_{k-1} + dr_k
+//   beta_k > 1:   the sweeps stopped shrinking: restart, p_k = 0
+// (p_1 = dr_1). The step may leave an impulse outside its cone; the next sweep
+// projects it back, and the step never ends on a conjugate step.
+void MoreauJean::conjugate_step(double beta) {
+  if (beta > 1) {
+    for (ContactRow& row : rows_) row.direction.setZero();
+    return;
+  }
+  for (ContactRow& row : rows_) {
+    const Vec3 push = beta * row.direction;
+    if (!push.isZero(0)) {
+      apply_impulse(row, push);
+      row.impulse += push;
+    }
+    row.direction = push + row.sweep_change;
+  }
+}
+
+double MoreauJean::natural_map_residual() const {
+  double error_squared = 0;
+  double free_squared = 0;
+  for (const ContactRow& row : rows_) {
+    Vec3 velocity = relative_velocity(row, scene_.state.velocity, scene_.state.angular_velocity);
+    velocity[0] += row.bias;
+    error_squared += natural_map(row.impulse, velocity, row.friction).squaredNorm();
+    Vec3 free = row.free_velocity;
+    free[0] += row.bias;
+    free_squared += free.squaredNorm();
+  }
+  return std::sqrt(error_squared) / (1 + std::sqrt(free_squared));
 }
 
 void MoreauJean::finish_step() {

@@ -79,6 +79,8 @@ struct ContactRow {
   double bias = 0;         // b of the normal law
   Vec3 free_velocity;      // local relative velocity without any impulse of this step
   Vec3 impulse;            // (r_n, r_t1, r_t2) over the step, on body b (body a gets the opposite)
+  Vec3 sweep_change;       // nncg: dr of the last sweep
+  Vec3 direction;          // nncg: the conjugate direction p
 };
 
 // What a stepper carries from one step to the next besides the scene: the clock
@@ -91,6 +93,13 @@ struct StepperMemory {
   std::vector<Vec3> impulses;          // [contacts] world axes, on body b
 };
 
+// One point of a solve's convergence history (see MoreauJean::trace_solves).
+struct SolveTracePoint {
+  int sweeps = 0;
+  double seconds = 0;           // of sweeping since the first sweep began, the tracing itself left out
+  double natural_residual = 0;
+};
+
 struct StepReport {
   long step = 0;
   int contact_points = 0;
@@ -98,6 +107,9 @@ struct StepReport {
   double alert_distance = 0;  // the one used this step
   int sweeps = 0;
   double residual = 0;      // the convergence measure after the last sweep
+  // fclib's natural-map residual of the returned impulses over 1 + |q| (see
+  // natural_map_residual): the accuracy of the step, whatever the sweep method
+  double natural_residual = 0;
   bool converged = false;
   bool broad_phase_rebuilt = false;
   double detection_seconds = 0;
@@ -139,6 +151,18 @@ class MoreauJean {
   // The rows' impulses solve it to the NLGS tolerance.
   FrictionContactProblem contact_problem() const;
 
+  // The natural-map residual of the last step's problem at its impulses, fclib's
+  // measure, computed from the bodies' velocities without assembling W:
+  //   e_i = r_i - proj_K(r_i - (U_i + mu_i |U_t,i| e_n)),  U_i = u_i + b_i e_n,
+  //   residual = |e| / (1 + |q|),  q_i = free local velocity + b_i e_n,
+  // where u_i is the local relative velocity the bodies have now. It equals
+  // natural_map_residual(contact_problem(), impulses).relative_to_one_plus_q.
+  double natural_map_residual() const;
+
+  // Benchmarks: while `trace` is set, every solve appends one point per sweep
+  // (it is cleared at each step's start); the residual's own cost is not timed.
+  void trace_solves(std::vector<SolveTracePoint>* trace) { trace_ = trace; }
+
  private:
   void advance_configuration(double fraction);
   double step_alert_distance() const;
@@ -150,6 +174,8 @@ class MoreauJean {
   void prepare_rows();
   void warm_start();
   StepReport solve();
+  SweepChange sweep(bool backward);
+  void conjugate_step(double beta);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -167,6 +193,7 @@ class MoreauJean {
   std::array<std::array<long, shape_kind_count>, shape_kind_count> narrow_phase_calls_{};
   BroadPhase broad_phase_;
   double alert_distance_;
+  std::vector<SolveTracePoint>* trace_ = nullptr;
 
   // per body [bodies]
   std::vector<int> opposite_wall_;     // planes: the plane facing it (reverse normal), else -1

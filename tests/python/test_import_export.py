@@ -9,7 +9,7 @@ UNIT_BOX = "0,0,0,1,1,1"
 PARTICLE_COLUMNS = "particle,x,y,z,d,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz".split(",")
 CONTACT_COLUMNS = "point,i,j,feature,x,y,z,gap,nx,ny,nz,fn,ft1,ft2,fx,fy,fz".split(",")
 SERIES_COLUMNS = ("time,step,eps1,eps2,eps3,epsp,epsq,p,q,q_over_p,z,Lx,Ly,Lz,wall_sxx,wall_syy,wall_szz,"
-                  "sxx,syy,szz,sxy,sxz,syz,kinetic_energy,sweeps,residual,inertial_number,largest_overlap,"
+                  "sxx,syy,szz,sxy,sxz,syz,kinetic_energy,sweeps,residual,natural_residual,inertial_number,largest_overlap,"
                   "vertical_strain").split(",")
 
 

@@ -1,0 +1,98 @@
+// The step's accuracy measure and the NLGS sweep methods: the natural-map residual
+// computed from body velocities is fclib's on the assembled problem, and every
+// sweep method solves the same problem to the same answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine_scenes.hpp"
+#include "solve/friction_contact.hpp"
+
+namespace polyshear {
+namespace {
+
+using testing::BoxOfSpheres;
+
+// A box of 64 spheres of two sizes (radius ratio 2: a box of equal spheres on a
+// lattice is hyperstatic enough that no sweep method converges tightly on it)
+// compressed for `steps` steps by its six stress-driven walls.
+BoxOfSpheres compressed_box(double friction, int steps) {
+  BoxOfSpheres box = testing::box_of_spheres(4, 0.0125, friction, 2.0);
+  testing::drive_all_walls(box, 1e4);
+  MoreauJean stepper(box.scene, StepOptions{});
+  for (int step = 0; step < steps; ++step) stepper.step();
+  return box;
+}
+
+Eigen::VectorXd impulses_of(const MoreauJean& stepper) {
+  Eigen::VectorXd r(3 * static_cast<Eigen::Index>(stepper.contact_rows().size()));
+  for (std::size_t k = 0; k < stepper.contact_rows().size(); ++k)
+    r.segment<3>(3 * static_cast<Eigen::Index>(k)) = stepper.contact_rows()[k].impulse;
+  return r;
+}
+
+TEST(NaturalMapResidual, IsTheAssembledProblemsAndShrinksAsTheSolveConverges) {
+  std::vector<double> residuals;
+  for (int sweeps : {1, 10, 100000}) {
+    BoxOfSpheres box = compressed_box(0.5, 150);
+    StepOptions options;
+    options.nlgs.max_sweeps = sweeps;
+    options.nlgs.tolerance = 1e-12;
+    MoreauJean stepper(box.scene, options);
+    const StepReport report = stepper.step();
+    ASSERT_GT(report.contact_points, 50);
+    const double assembled =
+        natural_map_residual(stepper.contact_problem(), impulses_of(stepper)).relative_to_one_plus_q;
+    // the bodies' velocities carry the impulses' rounding, W r + q its own
+    EXPECT_NEAR(report.natural_residual, assembled, 1e-9 * assembled + 1e-15) << sweeps << " sweeps";
+    EXPECT_EQ(report.natural_residual, stepper.natural_map_residual());
+    residuals.push_back(report.natural_residual);
+  }
+  EXPECT_GT(residuals[0], 1e-4);
+  EXPECT_LT(residuals[1], residuals[0] / 2);
+  EXPECT_LT(residuals[2], 1e-12);
+}
+
+// Every method solves one step of the compressed box to a tight natural-map
+// residual and lands on the same velocities. Without friction the velocities solve
+// a strictly convex problem, so they are unique whatever path the sweeps take;
+// with friction they need not be, but on this box they are.
+TEST(SweepMethods, FindTheSameVelocities) {
+  for (double friction : {0.0, 0.5}) {
+    const BoxOfSpheres start = compressed_box(friction, 150);
+    std::vector<BodyState> solved;
+    for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg})
+      for (double relaxation : {1.0, 1.5}) {
+        Scene scene = start.scene;
+        StepOptions options;
+        options.nlgs.method = method;
+        options.nlgs.relaxation = relaxation;
+        options.nlgs.tolerance = 1e-12;
+        options.nlgs.max_sweeps = 100000;
+        MoreauJean stepper(scene, options);
+        const StepReport report = stepper.step();
+        ASSERT_TRUE(report.converged) << friction << " " << int(method) << " " << relaxation;
+        EXPECT_LT(report.natural_residual, 1e-12);
+        solved.push_back(scene.state);
+      }
+    double fastest = 0;
+    for (const Vec3& v : solved[0].velocity) fastest = std::max(fastest, v.norm());
+    ASSERT_GT(fastest, 0);
+    for (std::size_t k = 1; k < solved.size(); ++k)
+      for (std::size_t body = 0; body < solved[0].velocity.size(); ++body)
+        EXPECT_LT((solved[k].velocity[body] - solved[0].velocity[body]).norm(), 1e-8 * fastest)
+            << friction << " variant " << k << " body " << body;
+  }
+}
+
+TEST(SweepMethods, BadRelaxationIsRefused) {
+  BoxOfSpheres box = testing::box_of_spheres(2, 0.0125, 0.5);
+  for (double relaxation : {0.0, 2.0, -1.0, std::nan("")}) {
+    StepOptions options;
+    options.nlgs.relaxation = relaxation;
+    EXPECT_THROW(MoreauJean(box.scene, options), std::invalid_argument) << relaxation;
+  }
+}
+
+}  // namespace
+}  // namespace polyshear
