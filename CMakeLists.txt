@@ -84,7 +84,7 @@ target_compile_options(polyshear PRIVATE ${POLYSHEAR_WARNINGS})
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 if(BENCH_SOURCES)
   add_executable(polyshear_bench ${BENCH_SOURCES})
-  target_link_libraries(polyshear_bench PRIVATE polyshear_io polyshear_analyze benchmark::benchmark)
+  target_link_libraries(polyshear_bench PRIVATE polyshear_io polyshear_analyze benchmark::benchmark CLI11::CLI11)
 endif()
 
 enable_testing()

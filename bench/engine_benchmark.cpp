@@ -4,6 +4,7 @@
 //   polyshear_bench [spheres|polyhedra] [particles = 10000] [settle steps = 500] [timed steps = 200]
 //   polyshear_bench requires [particles = 1000] [timed steps = 50] [repeats = 5]
 //   polyshear_bench packing FILE.h5 [particles] [settle steps] [timed steps]  (packing_benchmark.cpp)
+//   polyshear_bench replay record|solve ...  (replay_benchmark.cpp)
 // Grains of the paper's size distribution (50 % d = 2.5 cm, 34 % 3.75 cm,
 // 16 % 5 cm) -- spheres, or polyhedra drawn from a generated library of 200 shapes
 // at random orientations -- start on a loose cubic lattice inside six walls
@@ -275,6 +276,7 @@ int requires_main(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "requires") return requires_main(argc - 2, argv + 2);
   if (argc > 1 && std::string(argv[1]) == "packing") return bench::packing_main(argc - 2, argv + 2);
+  if (argc > 1 && std::string(argv[1]) == "replay") return bench::replay_main(argc - 2, argv + 2);
   int first = 1;
   const bool named = argc > 1 && (std::string(argv[1]) == "spheres" || std::string(argv[1]) == "polyhedra");
   const bool polyhedra = named && std::string(argv[1]) == "polyhedra";

@@ -2,12 +2,7 @@
 // The lattice modes time a packing still being compacted; this one starts from a
 // compressed packing file (a `compress` stage output, e.g. results/default/S2/
 // compress.h5) and times the study's own regime, the quasistatic triaxial shear.
-// To reach sizes beyond the file's, the packing is tiled: copies of its box side
-// by side (each grain at its copy's offset, the walls between copies removed),
-// n x n x n copies for the smallest n that holds the requested count, of which the
-// `particles` grains lowest in z are kept under a top wall just above them, in the
-// file's order copy after copy (a deposit's order, random in space, as in a real
-// run: sorted in space, the plain row order would sweep bottom to top). The
+// To reach sizes beyond the file's, the packing is tiled (tiling.hpp). The
 // seams and the cut top are not in equilibrium: the settle steps, all six walls
 // stress-driven at sigma0, close them; then the top wall moves down at the shear
 // speed, the bottom one is fixed and the four lateral ones keep sigma0, and the
@@ -26,70 +21,12 @@
 #include "modes.hpp"
 #include "protocol/loading.hpp"
 #include "protocol/measure.hpp"
+#include "tiling.hpp"
 #include "timing.hpp"
 
 namespace polyshear::bench {
 
 namespace {
-
-constexpr int particle_material = 0;
-constexpr int wall_material = 1;
-
-// Adds a copy of particle `body` of `source` to `target`, shifted by `offset`.
-void add_copy(const Packing& source, int body, const Vec3& offset, Packing& target) {
-  const auto b = static_cast<std::size_t>(body);
-  const BodyModel& model = source.scene.model;
-  const Vec3 centre = source.scene.state.position[b] + offset;
-  if (model.shape[b] == ShapeKind::sphere)
-    add_sphere(target.scene, centre, model.radius[b], source.density, particle_material);
-  else
-    add_polyhedron(target.scene, model.hull[b], centre, source.scene.state.orientation[b], model.mass[b],
-                   model.principal_inertia[b], particle_material);
-  target.library_shape.push_back(source.library_shape.empty() ? -1 : source.library_shape[b]);
-}
-
-// `particles` grains from copies of `source`'s box (see the file's comment), in
-// a fresh packing with its own six walls, at rest.
-Packing tiled(const Packing& source, int particles) {
-  const Box box = box_of(source);
-  int copies = 1;
-  while (static_cast<long>(copies) * copies * copies * source.particles < particles) ++copies;
-  struct Placed {
-    int copy;
-    int body;
-    Vec3 offset;
-    double z;
-  };
-  std::vector<Placed> placed;
-  for (int i = 0; i < copies; ++i)
-    for (int j = 0; j < copies; ++j)
-      for (int k = 0; k < copies; ++k)
-        for (int body = 0; body < source.particles; ++body) {
-          const Vec3 offset = box.extent().cwiseProduct(Vec3(i, j, k));
-          placed.push_back({(i * copies + j) * copies + k, body, offset,
-                            source.scene.state.position[std::size_t(body)].z() + offset.z()});
-        }
-  std::stable_sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.z < b.z; });
-  placed.resize(static_cast<std::size_t>(particles));
-  std::sort(placed.begin(), placed.end(),
-            [](const Placed& a, const Placed& b) { return a.copy != b.copy ? a.copy < b.copy : a.body < b.body; });
-
-  Packing packing;
-  packing.particles = particles;
-  packing.density = source.density;
-  packing.hull_library_shape = source.hull_library_shape;
-  add_material(packing.scene);
-  add_material(packing.scene);
-  for (const ContactHull& hull : source.scene.model.hulls) add_hull(packing.scene, hull);
-  double top = box.lo.z();
-  for (const Placed& grain : placed) {
-    add_copy(source, grain.body, grain.offset, packing);
-    top = std::max(top, grain.z + source.scene.model.bounding_radius[std::size_t(grain.body)]);
-  }
-  const Vec3 hi(box.lo.x() + copies * box.extent().x(), box.lo.y() + copies * box.extent().y(), top);
-  add_weighted_box_walls(packing, box.lo, hi, DepositParams{}.wall_mass_factor, wall_material);
-  return packing;
-}
 
 int usage() {
   std::fprintf(stderr,
