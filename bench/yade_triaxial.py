@@ -198,7 +198,20 @@ def main():
     settle_wall = time.time() - start
     settle_steps = O.iter
     stresses, extent0 = wall_stresses()
+    # the stiffness Yade gave the contacts: k_n / (sigma0 d), d the harmonic mean of the
+    # two diameters (a sphere's own against a wall), and k_t / k_n
+    kn_ratio, kt_ratio = [], []
+    for contact in O.interactions:
+        if not contact.isReal:
+            continue
+        d = [2 * O.bodies[i].shape.radius for i in (contact.id1, contact.id2) if i >= 6]
+        d_h = d[0] if len(d) == 1 else 2 * d[0] * d[1] / (d[0] + d[1])
+        kn_ratio.append(contact.phys.kn / (sigma0 * d_h))
+        kt_ratio.append(contact.phys.ks / contact.phys.kn)
     settle_report = {"steps": settle_steps, "wall_s": settle_wall, "settled": settled,
+                     "contacts": len(kn_ratio),
+                     "kn_over_sigma0_d": [min(kn_ratio), max(kn_ratio)] if kn_ratio else None,
+                     "kt_over_kn": [min(kt_ratio), max(kt_ratio)] if kt_ratio else None,
                      "unbalanced_force": utils.unbalancedForce(),
                      "worst_wall_stress_mismatch": max(abs(s / sigma0 - 1) for s in stresses),
                      "solid_fraction": particle_volume / (extent0[0] * extent0[1] * extent0[2]),
