@@ -26,6 +26,7 @@ Options:
   --polyshear PATH   the polyshear program (default \$POLYSHEAR, else build/polyshear)
   --yade PATH        the Yade program (default \$YADE, else yade)
   --safety F         Yade's dt = F x PWaveTimeStep() (default 0.5)
+  --damping D        Yade's numerical (Cundall) damping (default 0.2)
   --window W         q/p at each sampled strain: mean over dH/H0 +- W (default 0.005; 0 interpolates)
   --only WHICH       run only 'polyshear' or 'yade' (the other's outputs in OUT are reused)
   -h, --help         this help
@@ -39,7 +40,7 @@ EOF
 }
 
 packing="" strain=0.3 threads=1 out="$root/bench-out/yade_peer"
-polyshear=${POLYSHEAR:-$root/build/polyshear} yade=${YADE:-yade} safety=0.5 window=0.005 only=""
+polyshear=${POLYSHEAR:-$root/build/polyshear} yade=${YADE:-yade} safety=0.5 damping=0.2 window=0.005 only=""
 while (($#)); do
   case $1 in
     --packing) packing=$2; shift 2 ;;
@@ -49,6 +50,7 @@ while (($#)); do
     --polyshear) polyshear=$2; shift 2 ;;
     --yade) yade=$2; shift 2 ;;
     --safety) safety=$2; shift 2 ;;
+    --damping) damping=$2; shift 2 ;;
     --window) window=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
@@ -97,7 +99,7 @@ if [[ $only != polyshear ]]; then
   log "yade ($("$yade" --version 2>&1 | head -1))"
   start=$(date +%s.%N)
   "$yade" -n -x -j "$threads" "$here/yade_triaxial.py" -- --particles "$out/particles.csv" --box "$out/box.json" \
-    --out "$out" --strain "$strain" --safety "$safety" >"$out/yade.log" 2>&1 || { tail -20 "$out/yade.log"; exit 4; }
+    --out "$out" --strain "$strain" --safety "$safety" --damping "$damping" >"$out/yade.log" 2>&1 || { tail -20 "$out/yade.log"; exit 4; }
   end=$(date +%s.%N)
   log "yade done in $("$python" -c "print(f'{$end - $start:.1f}')") s (start, re-equilibration and shear)"
   grep '^yade_triaxial:' "$out/yade.log" || true
