@@ -32,7 +32,7 @@ Options:
   -h, --help         this help
 
 Exit codes: 0 done, or skipped because Yade is not installed (a message says so);
-2 bad usage or missing input; any other: a stage failed.
+2 bad usage or missing input; 3 a polyshear command failed; 4 Yade failed.
 Outputs in OUT: particles.csv, box.json, shear.h5, polyshear_series.csv, polyshear.log,
 polyshear_wall.txt, yade_series.csv, yade_info.json, yade.log, curves.csv, summary.json,
 summary.txt.
