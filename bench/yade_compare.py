@@ -10,10 +10,10 @@
 Stresses (compression positive, Pa), for both codes, from the walls only:
 sigma1 = the top wall's force over its current area; sigma_x, sigma_y = the means of
 the two x walls and of the two y walls; sigma2 = max(sigma_x, sigma_y), sigma3 = min;
-q = sigma1 - sigma3, p = (sigma1 + sigma2 + sigma3) / 3. Strains: dH/H0 and
+q = (sigma1 - sigma3) / 3, p = (sigma1 + sigma2 + sigma3) / 3 (the paper's, and
+polyshear's series' from its internal stress). Strains: dH/H0 and
 eps_p = ln(V / V0), V the box between the walls' inner faces, V0 and H0 at the start of
-the shear (polyshear's definitions, docs/file-formats.md). Note: polyshear's own
-series q is (sigma1 - sigma3)/3 of the internal stress; it is not used here.
+the shear (polyshear's definitions, docs/file-formats.md).
 """
 import argparse
 import csv
@@ -68,7 +68,7 @@ def stresses(walls):
     sy = (walls[2] + walls[3]) / 2
     s2, s3 = max(sx, sy), min(sx, sy)
     p = (s1 + s2 + s3) / 3
-    return s1, s2, s3, p, s1 - s3
+    return s1, s2, s3, p, (s1 - s3) / 3
 
 
 def curve_row(code, step, time, strain, epsp, extent, walls):
@@ -167,7 +167,7 @@ def compare_command(args):
     with open(args.csv, "w", newline="") as out:
         columns = list(ps_rows[0].keys())
         out.write("# both curves of bench/yade_peer.sh, from the wall stresses (Pa, compression positive): "
-                  "q = sigma1 - sigma3, p = (sigma1 + sigma2 + sigma3)/3, epsp = ln(V/V0)\n")
+                  "q = (sigma1 - sigma3)/3, p = (sigma1 + sigma2 + sigma3)/3, epsp = ln(V/V0)\n")
         writer = csv.DictWriter(out, fieldnames=columns, lineterminator="\n")
         writer.writeheader()
         for row in ps_rows + y_rows:
