@@ -363,8 +363,8 @@ void MoreauJean::warm_start() {
 
 // The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
 // over the rows (every second one backwards when symmetric), then with nncg the
-// conjugate step. The test is taken on the Gauss-Seidel change alone, so a step ends
-// on a sweep, with every impulse in its cone.
+// conjugate step. The test is taken on the Gauss-Seidel change alone, and a step
+// ends on a sweep, with every impulse in its cone.
 StepReport MoreauJean::solve() {
   StepReport report;
   report.contact_points = static_cast<int>(rows_.size());
@@ -373,12 +373,20 @@ StepReport MoreauJean::solve() {
   if (trace_ != nullptr) trace_->clear();
   if (rows_.empty()) return report;
   const NlgsOptions& nlgs = options_.nlgs;
+  const bool conjugate_gradients = nlgs.method == SweepMethod::nncg;
+  if (conjugate_gradients) {
+    sweep_start_velocity_ = scene_.state.velocity;
+    sweep_start_angular_velocity_ = scene_.state.angular_velocity;
+    direction_velocity_.assign(sweep_start_velocity_.size(), Vec3::Zero());
+    direction_angular_velocity_.assign(sweep_start_velocity_.size(), Vec3::Zero());
+  }
   report.converged = false;
+  ConjugateStep conjugate;
   double previous_change = 0;
   double traced_seconds = 0;
   Clock::time_point sweeps_start = Clock::now();
   for (int sweep_count = 1; sweep_count <= nlgs.max_sweeps; ++sweep_count) {
-    const SweepChange change = sweep(nlgs.symmetric && sweep_count % 2 == 0);
+    const SweepChange change = sweep(nlgs.symmetric && sweep_count % 2 == 0, conjugate);
     report.sweeps = sweep_count;
     report.residual = change.value(nlgs.norm);
     if (trace_ != nullptr) {
@@ -390,9 +398,12 @@ StepReport MoreauJean::solve() {
       report.converged = true;
       break;
     }
-    if (nlgs.method == SweepMethod::nncg) {
+    if (conjugate_gradients && sweep_count < nlgs.max_sweeps) {
       const double change_squared = change.change_squared();
-      conjugate_step(sweep_count == 1 || previous_change == 0 ? 0 : change_squared / previous_change);
+      conjugate.pending = true;
+      conjugate.beta = previous_change > 0 ? change_squared / previous_change : 0;
+      conjugate.restart = conjugate.beta > 1;
+      conjugate_bodies(conjugate);
       previous_change = change_squared;
     }
   }
@@ -400,18 +411,62 @@ StepReport MoreauJean::solve() {
   return report;
 }
 
+// NNCG (Silcowitz, Niebe & Erleben 2010). A sweep maps r_k to r_k + dr_k, so -dr_k
+// is a preconditioned gradient of the problem, and successive sweeps are combined as
+// Fletcher-Reeves combines gradients:
+//   beta_k = |dr_k|^2 / |dr_{k-1}|^2    (each contact's W norm, as the stopping test)
+//   beta_k <= 1:  r += beta_k p_{k-1},  p_k = beta_k p_{k-1} + dr_k
+//   beta_k > 1:   the sweeps stopped shrinking: restart, p_k = 0
+// (p_1 = dr_1). Applied to the rows, that step would cost one more pass over them
+// per sweep; but its velocity change is M^-1 H (beta p) = beta D with D = M^-1 H p
+// per body, and D follows p: D_k = beta_k D_{k-1} + M^-1 H dr_k, the last term
+// being what sweep k changed the velocities by. So the bodies take the step here,
+// at once, and each row its part r += beta p, p = beta p + dr just before the next
+// sweep solves it (sweep()), the velocities it reads already stepped. The step may
+// leave an impulse outside its cone; the row's solve projects it back.
+void MoreauJean::conjugate_bodies(const ConjugateStep& conjugate) {
+  std::vector<Vec3>& velocity = scene_.state.velocity;
+  std::vector<Vec3>& angular_velocity = scene_.state.angular_velocity;
+  // serial: once per sweep, a parallel region's start and barrier cost more than the loop
+  for (std::size_t b = 0; b < velocity.size(); ++b) {
+    const Vec3 swept = velocity[b] - sweep_start_velocity_[b];
+    const Vec3 swept_angular = angular_velocity[b] - sweep_start_angular_velocity_[b];
+    if (conjugate.restart) {
+      direction_velocity_[b].setZero();
+      direction_angular_velocity_[b].setZero();
+    } else {
+      velocity[b] += conjugate.beta * direction_velocity_[b];
+      angular_velocity[b] += conjugate.beta * direction_angular_velocity_[b];
+      direction_velocity_[b] = conjugate.beta * direction_velocity_[b] + swept;
+      direction_angular_velocity_[b] = conjugate.beta * direction_angular_velocity_[b] + swept_angular;
+    }
+    sweep_start_velocity_[b] = velocity[b];
+    sweep_start_angular_velocity_[b] = angular_velocity[b];
+  }
+}
+
 // One Gauss-Seidel pass: each row solved exactly with the others frozen, from the
 // velocity the bodies have now minus its own impulse's part,
 //   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
 // then over-relaxed, r <- proj_K(r + omega (r_gs - r)) (omega = 1: r_gs), and the
-// change applied to both bodies at once.
-SweepChange MoreauJean::sweep(bool backward) {
+// change applied to both bodies at once. A pending conjugate step first takes the
+// row's share (conjugate_bodies).
+SweepChange MoreauJean::sweep(bool backward, const ConjugateStep& conjugate) {
   const NlgsOptions& nlgs = options_.nlgs;
   const double omega = nlgs.relaxation;
   const auto count = static_cast<std::ptrdiff_t>(rows_.size());
   SweepChange change;
   for (std::ptrdiff_t index = 0; index < count; ++index) {
     ContactRow& row = rows_[static_cast<std::size_t>(backward ? count - 1 - index : index)];
+    if (conjugate.pending) {
+      if (conjugate.restart) {
+        row.direction.setZero();
+      } else {
+        const Vec3 push = conjugate.beta * row.direction;
+        row.impulse += push;
+        row.direction = push + row.sweep_change;
+      }
+    }
     const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
     const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
     const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
@@ -443,29 +498,6 @@ SweepChange MoreauJean::sweep(bool backward) {
     }
   }
   return change;
-}
-
-// NNCG's conjugate step (Silcowitz, Niebe & Erleben 2010). A sweep maps r_k to
-// r_k + dr_k, so -dr_k is a preconditioned gradient of the problem, and successive
-// sweeps are combined as Fletcher-Reeves combines gradients:
-//   beta_k = |dr_k|^2 / |dr_{k-1}|^2    (each contact's W norm, as the stopping test)
-//   beta_k <= 1:  r += beta_k p_{k-1},  p_k = beta_k p_{k-1} + dr_k
-//   beta_k > 1:   the sweeps stopped shrinking: restart, p_k = 0
-// (p_1 = dr_1). The step may leave an impulse outside its cone; the next sweep
-// projects it back, and the step never ends on a conjugate step.
-void MoreauJean::conjugate_step(double beta) {
-  if (beta > 1) {
-    for (ContactRow& row : rows_) row.direction.setZero();
-    return;
-  }
-  for (ContactRow& row : rows_) {
-    const Vec3 push = beta * row.direction;
-    if (!push.isZero(0)) {
-      apply_impulse(row, push);
-      row.impulse += push;
-    }
-    row.direction = push + row.sweep_change;
-  }
 }
 
 double MoreauJean::natural_map_residual() const {

@@ -174,8 +174,15 @@ class MoreauJean {
   void prepare_rows();
   void warm_start();
   StepReport solve();
-  SweepChange sweep(bool backward);
-  void conjugate_step(double beta);
+  // NNCG's conjugate step after a sweep, applied to the bodies at once and to each
+  // row by the next sweep just before it solves that row (moreau_jean.cpp)
+  struct ConjugateStep {
+    bool pending = false;  // false before the first sweep, and always for gauss_seidel
+    bool restart = false;
+    double beta = 0;
+  };
+  SweepChange sweep(bool backward, const ConjugateStep& conjugate);
+  void conjugate_bodies(const ConjugateStep& conjugate);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -201,6 +208,12 @@ class MoreauJean {
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
   std::vector<Vec3> start_velocity_;
   std::vector<Vec3> start_angular_velocity_;
+  // nncg: the velocities at the last sweep's start, and D = M^-1 H p, the velocity
+  // change of the conjugate direction p
+  std::vector<Vec3> sweep_start_velocity_;
+  std::vector<Vec3> sweep_start_angular_velocity_;
+  std::vector<Vec3> direction_velocity_;
+  std::vector<Vec3> direction_angular_velocity_;
 
   // per broad-phase pair [pairs]
   std::vector<PairMemory> pair_memory_;
