@@ -2,7 +2,8 @@
 //
 //   polyshear_bench replay record PACKING.h5 -o REPLAY.h5 [--particles N] [--settle S]
 //                                 [--warm-up M] [--steps K] [--fclib DIR]
-//   polyshear_bench replay solve REPLAY.h5 [--variant SPEC]... [--repeats R] [--csv TRACES.csv]
+//   polyshear_bench replay solve REPLAY.h5 [--variant SPEC]... [--repeats R] [--problems N]
+//                                [--csv TRACES.csv]
 //
 // `record` builds the packing benchmark's dense shear (tiling.hpp; the pipeline's
 // default physics), settles it for S steps under isotropic sigma0, shears it for M
@@ -23,10 +24,8 @@
 //
 // A variant SPEC is a method, then options after colons:
 //   gs | nncg             Gauss-Seidel sweeps, or NNCG (convergence.hpp)
-//   :omega=W              over-relaxation in (0, 2)
-//   :sym                  every second sweep backwards
 //   :tol=T  :cap=N        the stopping test's tolerance and sweep cap (default: the recorded run's)
-// e.g. --variant gs --variant nncg --variant gs:omega=1.4 --variant nncg:tol=1e-5:cap=5000
+// e.g. --variant gs --variant nncg --variant nncg:tol=1e-5:cap=5000
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -72,11 +71,7 @@ Variant parse_variant(const std::string& spec, const NlgsOptions& recorded) {
     const auto equals = part.find('=');
     const std::string key = part.substr(0, equals);
     const std::string value = equals == std::string::npos ? "" : part.substr(equals + 1);
-    if (key == "sym" && value.empty())
-      variant.nlgs.symmetric = true;
-    else if (key == "omega" && !value.empty())
-      variant.nlgs.relaxation = std::stod(value);
-    else if (key == "tol" && !value.empty())
+    if (key == "tol" && !value.empty())
       variant.nlgs.tolerance = std::stod(value);
     else if (key == "cap" && !value.empty())
       variant.nlgs.max_sweeps = std::stoi(value);
@@ -146,8 +141,9 @@ int record(const RecordOptions& options) {
 
 struct SolveOptions {
   std::string replay;
-  std::vector<std::string> variants = {"gs"};
+  std::vector<std::string> variants = {"gs", "nncg"};
   int repeats = 3;
+  int problems = 0;  // 0: every recorded step
   std::string csv;
 };
 
@@ -162,7 +158,8 @@ int solve(const SolveOptions& options) {
   const Replay replay = read_replay(options.replay);
   std::vector<Variant> variants;
   for (const std::string& spec : options.variants) variants.push_back(parse_variant(spec, replay.options.nlgs));
-  const std::size_t problems = replay.steps.size();
+  const std::size_t problems =
+      options.problems > 0 ? std::min(replay.steps.size(), std::size_t(options.problems)) : replay.steps.size();
   if (problems == 0) throw std::runtime_error(options.replay + ": no recorded steps");
   std::vector<std::vector<Outcome>> outcomes(problems, std::vector<Outcome>(variants.size()));
   std::vector<int> points(problems, 0);
@@ -264,6 +261,8 @@ int replay_main(int argc, char** argv) {
   solve_command->add_option("--repeats", solve_options.repeats, "timed repeats")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  solve_command->add_option("--problems", solve_options.problems, "replay only the first N steps (0: all)")
+      ->check(CLI::NonNegativeNumber);
   solve_command->add_option("--csv", solve_options.csv, "write every traced sweep: variant,problem,repeat,sweeps,"
                                                         "seconds,natural_residual");
   try {

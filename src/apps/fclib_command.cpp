@@ -18,8 +18,7 @@ struct FclibOptions {
   Criterion criterion = Criterion::natural;
   double tolerance = 1e-6;
   int max_sweeps = 2000;
-  SweepMethod method = SweepMethod::gauss_seidel;
-  double relaxation = 1;
+  SweepMethod method = SweepMethod::nncg;
   bool json = false;
 };
 
@@ -29,7 +28,6 @@ FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOp
   nlgs.tolerance = options.tolerance;
   nlgs.max_sweeps = options.max_sweeps;
   nlgs.method = options.method;
-  nlgs.relaxation = options.relaxation;
   if (options.criterion == Criterion::natural) return solve_to_natural_map_residual(problem, nlgs, r);
   return solve_friction_contact(problem, nlgs, r);
 }
@@ -46,7 +44,6 @@ void run_fclib(const FclibOptions& options) {
                                      {"contacts", problem.contacts},
                                      {"criterion", criterion},
                                      {"method", options.method == SweepMethod::nncg ? "nncg" : "gs"},
-                                     {"omega", options.relaxation},
                                      {"tolerance", options.tolerance},
                                      {"converged", outcome.converged},
                                      {"sweeps", outcome.sweeps},
@@ -93,9 +90,6 @@ void add_fclib_command(CLI::App& app) {
                    "gs: Gauss-Seidel sweeps; nncg: the same sweeps combined by nonsmooth nonlinear conjugate "
                    "gradients (Silcowitz et al. 2010)")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
-      ->capture_default_str();
-  command->add_option("--omega", options->relaxation, "over-relaxation of each contact's update, in (0, 2)")
-      ->check(CLI::Range(0.01, 1.99))
       ->capture_default_str();
   command->add_flag("--json", options->json,
                     "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");

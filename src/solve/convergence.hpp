@@ -20,10 +20,13 @@ namespace polyshear {
 
 enum class ConvergenceNorm { quad, maxm };
 
-// How the sweeps are combined (moreau_jean.hpp says the maths of each):
+// How the sweeps are combined (moreau_jean.cpp says the maths):
 //   gauss_seidel  plain sweeps, each contact solved with the others frozen;
 //   nncg          the same sweeps, each followed by a conjugate-direction step
-//                 (Silcowitz, Niebe & Erleben 2010), restarted when it stops paying.
+//                 (Silcowitz, Niebe & Erleben 2010), restarted when it stops paying:
+//                 the same residual in 2-2.3x less time on the study's shears
+//                 (docs/benchmarks.md, replays). Over-relaxed and symmetric sweeps
+//                 were measured too and lost (same page).
 enum class SweepMethod { gauss_seidel, nncg };
 
 struct NlgsOptions {
@@ -32,11 +35,7 @@ struct NlgsOptions {
   // A capped NLGS carries forces a finite number of contacts per step (Unger et al.
   // 2002): the cap must exceed the number of contact layers across the sample.
   int max_sweeps = 1000;
-  SweepMethod method = SweepMethod::gauss_seidel;
-  // Over-relaxation omega of each contact's update, r <- proj_K(r + omega (r_gs - r)), in (0, 2).
-  double relaxation = 1;
-  // Every second sweep runs the rows backwards.
-  bool symmetric = false;
+  SweepMethod method = SweepMethod::nncg;
   LocalSolverOptions local;
 };
 
@@ -55,6 +54,8 @@ class SweepChange {
   }
   // sum_c |dr_c|_W^2 over the contacts whose change is above rounding
   double change_squared() const { return change_sum_; }
+  // sum_c |r_c|_W^2
+  double impulse_squared() const { return impulse_sum_; }
   double value(ConvergenceNorm norm) const {
     if (change_sum_ == 0) return 0;
     if (impulse_sum_ == 0) return INFINITY;

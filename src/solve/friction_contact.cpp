@@ -76,7 +76,6 @@ class AssembledNlgs {
 
   SweepChange sweep(Eigen::VectorXd& r) {
     SweepChange change;
-    const double omega = options_.relaxation;
     for (int contact = 0; contact < problem_.contacts; ++contact) {
       const LocalBlock& local = blocks_[static_cast<std::size_t>(contact)];
       const Mat3& block = local.delassus;
@@ -91,7 +90,6 @@ class AssembledNlgs {
         next = impulse;
         solve_coulomb_contact(local, local_velocity, friction, options_.local, next);
       }
-      if (omega != 1) next = project_on_cone(impulse + omega * (next - impulse), friction);
       change.add(next - impulse, next, block, problem_.q.segment<3>(3 * contact).squaredNorm());
       change_.segment<3>(3 * contact) = next - impulse;
       r.segment<3>(3 * contact) = next;

@@ -46,8 +46,6 @@ StepOptions resolved(const Scene& scene, StepOptions options) {
   if (!(options.theta >= 0.5 && options.theta <= 1)) throw std::invalid_argument("theta must lie in [0.5, 1]");
   if (!(options.time_step > 0)) throw std::invalid_argument("time step must be positive");
   if (!(options.wall_speed_limit > 0)) throw std::invalid_argument("the wall speed limit must be positive");
-  if (!(options.nlgs.relaxation > 0 && options.nlgs.relaxation < 2))
-    throw std::invalid_argument("the NLGS relaxation must lie in (0, 2)");
   double smallest_radius = INFINITY;
   for (std::size_t body = 0; body < scene.model.shape.size(); ++body)
     if (scene.model.shape[body] != ShapeKind::plane)
@@ -362,8 +360,7 @@ void MoreauJean::warm_start() {
 }
 
 // The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
-// over the rows (every second one backwards when symmetric), then with nncg the
-// conjugate step. The test is taken on the Gauss-Seidel change alone, and a step
+// over the rows, then with nncg the conjugate step. The test is taken on the Gauss-Seidel change alone, and a step
 // ends on a sweep, with every impulse in its cone.
 StepReport MoreauJean::solve() {
   StepReport report;
@@ -386,7 +383,7 @@ StepReport MoreauJean::solve() {
   double traced_seconds = 0;
   Clock::time_point sweeps_start = Clock::now();
   for (int sweep_count = 1; sweep_count <= nlgs.max_sweeps; ++sweep_count) {
-    const SweepChange change = sweep(nlgs.symmetric && sweep_count % 2 == 0, conjugate);
+    const SweepChange change = sweep(conjugate);
     report.sweeps = sweep_count;
     report.residual = change.value(nlgs.norm);
     if (trace_ != nullptr) {
@@ -448,16 +445,12 @@ void MoreauJean::conjugate_bodies(const ConjugateStep& conjugate) {
 // One Gauss-Seidel pass: each row solved exactly with the others frozen, from the
 // velocity the bodies have now minus its own impulse's part,
 //   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
-// then over-relaxed, r <- proj_K(r + omega (r_gs - r)) (omega = 1: r_gs), and the
-// change applied to both bodies at once. A pending conjugate step first takes the
+// and the change applied to both bodies at once. A pending conjugate step first takes the
 // row's share (conjugate_bodies).
-SweepChange MoreauJean::sweep(bool backward, const ConjugateStep& conjugate) {
+SweepChange MoreauJean::sweep(const ConjugateStep& conjugate) {
   const NlgsOptions& nlgs = options_.nlgs;
-  const double omega = nlgs.relaxation;
-  const auto count = static_cast<std::ptrdiff_t>(rows_.size());
   SweepChange change;
-  for (std::ptrdiff_t index = 0; index < count; ++index) {
-    ContactRow& row = rows_[static_cast<std::size_t>(backward ? count - 1 - index : index)];
+  for (ContactRow& row : rows_) {
     if (conjugate.pending) {
       if (conjugate.restart) {
         row.direction.setZero();
@@ -475,9 +468,8 @@ SweepChange MoreauJean::sweep(bool backward, const ConjugateStep& conjugate) {
       // the normal unknown only: neither tangential velocity nor tangential impulse is formed
       const Vec3 normal_axis = row.frame.col(0);
       const double normal_velocity = normal_axis.dot(point_b - point_a);
-      double normal =
+      const double normal =
           solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
-      if (omega != 1) normal = std::max(0.0, row.impulse[0] + omega * (normal - row.impulse[0]));
       const double difference = normal - row.impulse[0];
       if (difference != 0) apply_world_impulse(row, difference * normal_axis);
       change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
@@ -489,7 +481,6 @@ SweepChange MoreauJean::sweep(bool backward, const ConjugateStep& conjugate) {
       local_velocity[0] += row.bias;
       Vec3 impulse = row.impulse;
       solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
-      if (omega != 1) impulse = project_on_cone(row.impulse + omega * (impulse - row.impulse), row.friction);
       const Vec3 difference = impulse - row.impulse;
       if (!difference.isZero(0)) apply_impulse(row, difference);
       change.add(difference, impulse, delassus, velocity_scale_squared);

@@ -181,7 +181,7 @@ class MoreauJean {
     bool restart = false;
     double beta = 0;
   };
-  SweepChange sweep(bool backward, const ConjugateStep& conjugate);
+  SweepChange sweep(const ConjugateStep& conjugate);
   void conjugate_bodies(const ConjugateStep& conjugate);
   void finish_step();
 

@@ -149,7 +149,13 @@ INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
                          });
 
 // Five cubes stacked face on face: each interface carries the weight of the cubes
-// above it (the sum over its points; the split among them is not unique).
+// above it (the sum over its points; the split among them is not unique). Plain
+// Gauss-Seidel: warm-started, it keeps a resting stack's impulses exactly, step
+// after step (1.4 sweeps a step). NNCG, the default, does not on this stack at
+// 1e-10: its conjugate steps carry the tangential impulses along the directions
+// the indeterminacy leaves free, to states where the sweep change measures that
+// drift and stays near 1e-9 for 1e4 sweeps (4 of 20 000 steps at that cap), and
+// where slow sliding is a solution: the tower creeps by 4e-7 m (docs/benchmarks.md).
 TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
   Scene scene;
   const int material = add_material(scene);
@@ -159,7 +165,9 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
   for (int k = 0; k < cubes; ++k)
     add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
                material);
-  MoreauJean stepper(scene, with_gravity(2e-4));
+  StepOptions options = with_gravity(2e-4);
+  options.nlgs.method = SweepMethod::gauss_seidel;
+  MoreauJean stepper(scene, options);
   const std::vector<Vec3> start = scene.state.position;
   for (int step = 0; step < 20000; ++step) {
     const StepReport report = stepper.step();

@@ -61,36 +61,25 @@ TEST(SweepMethods, FindTheSameVelocities) {
   for (double friction : {0.0, 0.5}) {
     const BoxOfSpheres start = compressed_box(friction, 150);
     std::vector<BodyState> solved;
-    for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg})
-      for (double relaxation : {1.0, 1.5}) {
-        Scene scene = start.scene;
-        StepOptions options;
-        options.nlgs.method = method;
-        options.nlgs.relaxation = relaxation;
-        options.nlgs.tolerance = 1e-12;
-        options.nlgs.max_sweeps = 100000;
-        MoreauJean stepper(scene, options);
-        const StepReport report = stepper.step();
-        ASSERT_TRUE(report.converged) << friction << " " << int(method) << " " << relaxation;
-        EXPECT_LT(report.natural_residual, 1e-12);
-        solved.push_back(scene.state);
-      }
+    for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg}) {
+      Scene scene = start.scene;
+      StepOptions options;
+      options.nlgs.method = method;
+      options.nlgs.tolerance = 1e-12;
+      options.nlgs.max_sweeps = 100000;
+      MoreauJean stepper(scene, options);
+      const StepReport report = stepper.step();
+      ASSERT_TRUE(report.converged) << friction << " " << int(method);
+      EXPECT_LT(report.natural_residual, 1e-12);
+      solved.push_back(scene.state);
+    }
     double fastest = 0;
     for (const Vec3& v : solved[0].velocity) fastest = std::max(fastest, v.norm());
     ASSERT_GT(fastest, 0);
     for (std::size_t k = 1; k < solved.size(); ++k)
       for (std::size_t body = 0; body < solved[0].velocity.size(); ++body)
         EXPECT_LT((solved[k].velocity[body] - solved[0].velocity[body]).norm(), 1e-8 * fastest)
-            << friction << " variant " << k << " body " << body;
-  }
-}
-
-TEST(SweepMethods, BadRelaxationIsRefused) {
-  BoxOfSpheres box = testing::box_of_spheres(2, 0.0125, 0.5);
-  for (double relaxation : {0.0, 2.0, -1.0, std::nan("")}) {
-    StepOptions options;
-    options.nlgs.relaxation = relaxation;
-    EXPECT_THROW(MoreauJean(box.scene, options), std::invalid_argument) << relaxation;
+            << friction << " body " << body;
   }
 }
 
