@@ -69,8 +69,9 @@ def test_killed_shear_resumes_to_the_same_state(compressed):
 
     resumed = compressed / "resumed.h5"
     checkpoint = compressed / "resumed.h5.checkpoint"
-    kill_after_first_checkpoint(shear_command(compressed, resumed, 0.5), checkpoint)
-    resume(shear_command(compressed, resumed, 0.5), resumed, checkpoint)
+    # checkpoints every 0.1 s: the whole run takes about 0.6 s here
+    kill_after_first_checkpoint(shear_command(compressed, resumed, 0.1), checkpoint)
+    resume(shear_command(compressed, resumed, 0.1), resumed, checkpoint)
 
     straight, again = read_result(uninterrupted), read_result(resumed)
     assert np.array_equal(straight["final"], again["final"])
