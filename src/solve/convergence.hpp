@@ -52,6 +52,13 @@ class SweepChange {
     impulse_sum_ += delassus_nn * impulse * impulse;
     ++count_;
   }
+  // the sums of `other` (rows swept apart) added to these
+  void absorb(const SweepChange& other) {
+    change_sum_ += other.change_sum_;
+    change_max_ = std::max(change_max_, other.change_max_);
+    impulse_sum_ += other.impulse_sum_;
+    count_ += other.count_;
+  }
   // sum_c |dr_c|_W^2 over the contacts whose change is above rounding
   double change_squared() const { return change_sum_; }
   // sum_c |r_c|_W^2

@@ -69,6 +69,9 @@ MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
   start_velocity_.resize(bodies);
   start_angular_velocity_.resize(bodies);
   // each plane's opposite: the plane whose normal is the reverse of its own
+  for (std::size_t body = 0; body < bodies; ++body)
+    if (scene.model.shape[body] != ShapeKind::plane)
+      particle_reach_ = std::max(particle_reach_, 2 * scene.model.bounding_radius[body]);
   opposite_wall_.assign(bodies, -1);
   for (std::size_t wall = 0; wall < bodies; ++wall)
     for (std::size_t other = 0; other < bodies && scene.model.shape[wall] == ShapeKind::plane; ++other)
@@ -94,7 +97,10 @@ StepReport MoreauJean::step() {
   const Clock::time_point solver_start = Clock::now();
   prepare_rows();
   warm_start();
+  nlgs_.gather(rows_, scene_.state, scene_.model.shape, inverse_mass_, inverse_inertia_,
+               particle_reach_ + alert_distance);
   StepReport report = solve();
+  nlgs_.scatter(rows_, scene_.state);
   finish_step();
   report.detection_seconds = detection_seconds;
   report.solver_seconds = prepare_seconds + seconds_since(solver_start);
@@ -282,11 +288,6 @@ Vec3 MoreauJean::relative_velocity(const ContactRow& row, const std::vector<Vec3
   return row.frame.transpose() * world;
 }
 
-Vec3 MoreauJean::point_velocity(int body, const Vec3& lever) const {
-  const auto b = static_cast<std::size_t>(body);
-  return scene_.state.velocity[b] + scene_.state.angular_velocity[b].cross(lever);
-}
-
 // P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P).
 void MoreauJean::apply_impulse(const ContactRow& row, const Vec3& local_impulse) {
   apply_world_impulse(row, row.frame * local_impulse);
@@ -359,150 +360,16 @@ void MoreauJean::warm_start() {
   }
 }
 
-// The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
-// over the rows, then with nncg the conjugate step. The test is taken on the Gauss-Seidel change alone, and a step
-// ends on a sweep, with every impulse in its cone.
 StepReport MoreauJean::solve() {
   StepReport report;
   report.contact_points = static_cast<int>(rows_.size());
   for (const ContactRow& row : rows_) report.unknowns += row.friction == 0 ? 1 : 3;
-  report.converged = true;
-  if (trace_ != nullptr) trace_->clear();
-  if (rows_.empty()) return report;
-  const NlgsOptions& nlgs = options_.nlgs;
-  const bool conjugate_gradients = nlgs.method == SweepMethod::nncg;
-  if (conjugate_gradients) {
-    sweep_start_velocity_ = scene_.state.velocity;
-    sweep_start_angular_velocity_ = scene_.state.angular_velocity;
-    direction_velocity_.assign(sweep_start_velocity_.size(), Vec3::Zero());
-    direction_angular_velocity_.assign(sweep_start_velocity_.size(), Vec3::Zero());
-  }
-  report.converged = false;
-  ConjugateStep conjugate;
-  double previous_change = 0;
-  double traced_seconds = 0;
-  Clock::time_point sweeps_start = Clock::now();
-  for (int sweep_count = 1; sweep_count <= nlgs.max_sweeps; ++sweep_count) {
-    const SweepChange change = sweep(conjugate);
-    report.sweeps = sweep_count;
-    report.residual = change.value(nlgs.norm);
-    if (trace_ != nullptr) {
-      traced_seconds += seconds_since(sweeps_start);
-      trace_->push_back({sweep_count, traced_seconds, natural_map_residual()});
-      sweeps_start = Clock::now();
-    }
-    if (report.residual <= nlgs.tolerance) {
-      report.converged = true;
-      break;
-    }
-    if (conjugate_gradients && sweep_count < nlgs.max_sweeps) {
-      const double change_squared = change.change_squared();
-      conjugate.pending = true;
-      conjugate.beta = previous_change > 0 ? change_squared / previous_change : 0;
-      conjugate.restart = conjugate.beta > 1;
-      conjugate_bodies(conjugate);
-      previous_change = change_squared;
-    }
-  }
-  report.natural_residual = natural_map_residual();
+  const NlgsReport solved = nlgs_.solve(options_.nlgs, trace_);
+  report.sweeps = solved.sweeps;
+  report.residual = solved.residual;
+  report.natural_residual = solved.natural_residual;
+  report.converged = solved.converged;
   return report;
-}
-
-// NNCG (Silcowitz, Niebe & Erleben 2010). A sweep maps r_k to r_k + dr_k, so -dr_k
-// is a preconditioned gradient of the problem, and successive sweeps are combined as
-// Fletcher-Reeves combines gradients:
-//   beta_k = |dr_k|^2 / |dr_{k-1}|^2    (each contact's W norm, as the stopping test)
-//   beta_k <= 1:  r += beta_k p_{k-1},  p_k = beta_k p_{k-1} + dr_k
-//   beta_k > 1:   the sweeps stopped shrinking: restart, p_k = 0
-// (p_1 = dr_1). Applied to the rows, that step would cost one more pass over them
-// per sweep; but its velocity change is M^-1 H (beta p) = beta D with D = M^-1 H p
-// per body, and D follows p: D_k = beta_k D_{k-1} + M^-1 H dr_k, the last term
-// being what sweep k changed the velocities by. So the bodies take the step here,
-// at once, and each row its part r += beta p, p = beta p + dr just before the next
-// sweep solves it (sweep()), the velocities it reads already stepped. The step may
-// leave an impulse outside its cone; the row's solve projects it back.
-void MoreauJean::conjugate_bodies(const ConjugateStep& conjugate) {
-  std::vector<Vec3>& velocity = scene_.state.velocity;
-  std::vector<Vec3>& angular_velocity = scene_.state.angular_velocity;
-  // serial: once per sweep, a parallel region's start and barrier cost more than the loop
-  for (std::size_t b = 0; b < velocity.size(); ++b) {
-    const Vec3 swept = velocity[b] - sweep_start_velocity_[b];
-    const Vec3 swept_angular = angular_velocity[b] - sweep_start_angular_velocity_[b];
-    if (conjugate.restart) {
-      direction_velocity_[b].setZero();
-      direction_angular_velocity_[b].setZero();
-    } else {
-      velocity[b] += conjugate.beta * direction_velocity_[b];
-      angular_velocity[b] += conjugate.beta * direction_angular_velocity_[b];
-      direction_velocity_[b] = conjugate.beta * direction_velocity_[b] + swept;
-      direction_angular_velocity_[b] = conjugate.beta * direction_angular_velocity_[b] + swept_angular;
-    }
-    sweep_start_velocity_[b] = velocity[b];
-    sweep_start_angular_velocity_[b] = angular_velocity[b];
-  }
-}
-
-// One Gauss-Seidel pass: each row solved exactly with the others frozen, from the
-// velocity the bodies have now minus its own impulse's part,
-//   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
-// and the change applied to both bodies at once. A pending conjugate step first takes the
-// row's share (conjugate_bodies).
-SweepChange MoreauJean::sweep(const ConjugateStep& conjugate) {
-  const NlgsOptions& nlgs = options_.nlgs;
-  SweepChange change;
-  for (ContactRow& row : rows_) {
-    if (conjugate.pending) {
-      if (conjugate.restart) {
-        row.direction.setZero();
-      } else {
-        const Vec3 push = conjugate.beta * row.direction;
-        row.impulse += push;
-        row.direction = push + row.sweep_change;
-      }
-    }
-    const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
-    const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
-    const Mat3& delassus = row.local.delassus;
-    if (row.friction == 0) {
-      // the normal unknown only: neither tangential velocity nor tangential impulse is formed
-      const Vec3 normal_axis = row.frame.col(0);
-      const double normal_velocity = normal_axis.dot(point_b - point_a);
-      const double normal =
-          solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
-      const double difference = normal - row.impulse[0];
-      if (difference != 0) apply_world_impulse(row, difference * normal_axis);
-      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
-      row.impulse[0] = normal;
-      row.sweep_change = Vec3(difference, 0, 0);
-    } else {
-      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
-      Vec3 local_velocity = velocity - delassus * row.impulse;
-      local_velocity[0] += row.bias;
-      Vec3 impulse = row.impulse;
-      solve_coulomb_contact(row.local, local_velocity, row.friction, nlgs.local, impulse);
-      const Vec3 difference = impulse - row.impulse;
-      if (!difference.isZero(0)) apply_impulse(row, difference);
-      change.add(difference, impulse, delassus, velocity_scale_squared);
-      row.impulse = impulse;
-      row.sweep_change = difference;
-    }
-  }
-  return change;
-}
-
-double MoreauJean::natural_map_residual() const {
-  double error_squared = 0;
-  double free_squared = 0;
-  for (const ContactRow& row : rows_) {
-    Vec3 velocity = relative_velocity(row, scene_.state.velocity, scene_.state.angular_velocity);
-    velocity[0] += row.bias;
-    error_squared += natural_map(row.impulse, velocity, row.friction).squaredNorm();
-    Vec3 free = row.free_velocity;
-    free[0] += row.bias;
-    free_squared += free.squaredNorm();
-  }
-  return std::sqrt(error_squared) / (1 + std::sqrt(free_squared));
 }
 
 void MoreauJean::finish_step() {

@@ -46,6 +46,7 @@
 #include "scene/scene.hpp"
 #include "solve/convergence.hpp"
 #include "solve/friction_contact.hpp"
+#include "solve/nlgs.hpp"
 
 namespace polyshear {
 
@@ -67,22 +68,6 @@ struct StepOptions {
   NlgsOptions nlgs;
 };
 
-// One contact point as the solver holds it during a step.
-struct ContactRow {
-  int body_a = -1;
-  int body_b = -1;
-  Mat3 frame;              // columns n, t1, t2
-  Vec3 lever_a;            // contact point - centre of a (q_m)
-  Vec3 lever_b;
-  LocalBlock local;        // W = F^T (M_a^-1 + M_b^-1 - [l_a] I_a^-1 [l_a] - [l_b] I_b^-1 [l_b]) F, W^-1, rho
-  double friction = 0;     // 0: normal unknown only
-  double bias = 0;         // b of the normal law
-  Vec3 free_velocity;      // local relative velocity without any impulse of this step
-  Vec3 impulse;            // (r_n, r_t1, r_t2) over the step, on body b (body a gets the opposite)
-  Vec3 sweep_change;       // nncg: dr of the last sweep
-  Vec3 direction;          // nncg: the conjugate direction p
-};
-
 // What a stepper carries from one step to the next besides the scene: the clock
 // and the last step's contact identities and impulses (the warm start). With the
 // scene's state it is all a checkpoint needs for a bit-identical resume.
@@ -91,13 +76,6 @@ struct StepperMemory {
   long steps = 0;
   std::vector<ContactPoint> contacts;  // identities (bodies, feature); the rest is not used
   std::vector<Vec3> impulses;          // [contacts] world axes, on body b
-};
-
-// One point of a solve's convergence history (see MoreauJean::trace_solves).
-struct SolveTracePoint {
-  int sweeps = 0;
-  double seconds = 0;           // of sweeping since the first sweep began, the tracing itself left out
-  double natural_residual = 0;
 };
 
 struct StepReport {
@@ -152,12 +130,12 @@ class MoreauJean {
   FrictionContactProblem contact_problem() const;
 
   // The natural-map residual of the last step's problem at its impulses, fclib's
-  // measure, computed from the bodies' velocities without assembling W:
+  // measure, computed from the bodies' velocities without assembling W (by Nlgs):
   //   e_i = r_i - proj_K(r_i - (U_i + mu_i |U_t,i| e_n)),  U_i = u_i + b_i e_n,
   //   residual = |e| / (1 + |q|),  q_i = free local velocity + b_i e_n,
   // where u_i is the local relative velocity the bodies have now. It equals
   // natural_map_residual(contact_problem(), impulses).relative_to_one_plus_q.
-  double natural_map_residual() const;
+  double natural_map_residual() const { return nlgs_.natural_map_residual(); }
 
   // Benchmarks: while `trace` is set, every solve appends one point per sweep
   // (it is cleared at each step's start); the residual's own cost is not timed.
@@ -174,20 +152,10 @@ class MoreauJean {
   void prepare_rows();
   void warm_start();
   StepReport solve();
-  // NNCG's conjugate step after a sweep, applied to the bodies at once and to each
-  // row by the next sweep just before it solves that row (moreau_jean.cpp)
-  struct ConjugateStep {
-    bool pending = false;  // false before the first sweep, and always for gauss_seidel
-    bool restart = false;
-    double beta = 0;
-  };
-  SweepChange sweep(const ConjugateStep& conjugate);
-  void conjugate_bodies(const ConjugateStep& conjugate);
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
                          const std::vector<Vec3>& angular_velocity) const;
-  Vec3 point_velocity(int body, const Vec3& lever) const;
   void apply_impulse(const ContactRow& row, const Vec3& local_impulse);
   void apply_world_impulse(const ContactRow& row, const Vec3& world_impulse);  // P on body b, -P on a
 
@@ -208,13 +176,6 @@ class MoreauJean {
   std::vector<Mat3> inverse_inertia_;  // world, at q_m; 0 unless free
   std::vector<Vec3> start_velocity_;
   std::vector<Vec3> start_angular_velocity_;
-  // nncg: the velocities at the last sweep's start, and D = M^-1 H p, the velocity
-  // change of the conjugate direction p
-  std::vector<Vec3> sweep_start_velocity_;
-  std::vector<Vec3> sweep_start_angular_velocity_;
-  std::vector<Vec3> direction_velocity_;
-  std::vector<Vec3> direction_angular_velocity_;
-
   // per broad-phase pair [pairs]
   std::vector<PairMemory> pair_memory_;
   std::vector<PairMemory> previous_pair_memory_;
@@ -225,6 +186,8 @@ class MoreauJean {
   // per contact point [points]
   std::vector<ContactPoint> contacts_;
   std::vector<ContactRow> rows_;
+  Nlgs nlgs_;                      // the sweeps, on its own copy of rows and bodies
+  double particle_reach_ = 0;      // 2 x the largest bounding radius of a particle
   std::vector<ContactPoint> previous_contacts_;  // last step's identities
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
 };

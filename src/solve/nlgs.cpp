@@ -1,0 +1,311 @@
+#include "solve/nlgs.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace polyshear {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Below this many rows the sweep stays on one thread, in pair order: a parallel
+// region's start and barriers would cost more than the rows.
+constexpr std::size_t parallel_rows = 256;
+constexpr int most_slabs = 64;
+// slab_of values of the bodies no slab holds
+constexpr int unmoved = -1;      // impulses do not move it: rows on it go with the other body
+constexpr int moving_wall = -2;  // a plane impulses move: rows on it are swept alone
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Stable counting sort: order[k] lists the items by key (keys in [0, keys)), and
+// start[key] the first position of each key ([keys + 1]).
+void sort_by_key(const std::vector<int>& key, int keys, std::vector<int>& start, std::vector<int>& next,
+                 std::vector<int>& order) {
+  start.assign(std::size_t(keys) + 1, 0);
+  for (int k : key) ++start[std::size_t(k) + 1];
+  for (int k = 0; k < keys; ++k) start[std::size_t(k) + 1] += start[std::size_t(k)];
+  next.assign(start.begin(), start.end() - 1);
+  order.resize(key.size());
+  for (std::size_t item = 0; item < key.size(); ++item) order[std::size_t(next[std::size_t(key[item])]++)] = int(item);
+}
+
+}  // namespace
+
+int Nlgs::slab_count(const std::vector<ContactRow>& rows, const BodyState& state, const std::vector<ShapeKind>& shape,
+                     const std::vector<Mat3>& inverse_mass, double reach) {
+  const std::size_t bodies = state.position.size();
+  slab_of_.assign(bodies, unmoved);
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (std::size_t b = 0; b < bodies; ++b) {
+    if (inverse_mass[b].isZero(0)) continue;
+    slab_of_[b] = shape[b] == ShapeKind::plane ? moving_wall : 0;
+    if (shape[b] == ShapeKind::plane) continue;
+    lo = lo.cwiseMin(state.position[b]);
+    hi = hi.cwiseMax(state.position[b]);
+  }
+  if (rows.size() < parallel_rows || !(hi.x() >= lo.x()) || !(reach > 0)) return 1;
+  const Vec3 extent = hi - lo;
+  extent.maxCoeff(&slab_axis_);
+  const int slabs = static_cast<int>(std::min(std::floor(extent[slab_axis_] / reach), double(most_slabs)));
+  if (slabs < 3) return 1;
+  const double per_length = slabs / extent[slab_axis_];
+  for (std::size_t b = 0; b < bodies; ++b)
+    if (slab_of_[b] == 0)
+      slab_of_[b] = std::clamp(static_cast<int>((state.position[b][slab_axis_] - lo[slab_axis_]) * per_length), 0,
+                               slabs - 1);
+  return slabs;
+}
+
+// The group of a row between bodies of slabs (or unmoved, moving_wall) a and b.
+int Nlgs::group_of(int slab_a, int slab_b, int slabs) const {
+  if (slabs == 1) return 0;
+  const int serial = phase_start_[3];
+  if (slab_a == moving_wall || slab_b == moving_wall) return serial;
+  if (slab_a == unmoved) return slab_b == unmoved ? serial : slab_b;
+  if (slab_b == unmoved || slab_a == slab_b) return slab_a;
+  if (std::abs(slab_a - slab_b) > 1) return serial;
+  const int first = std::min(slab_a, slab_b);
+  return first % 2 == 0 ? phase_start_[1] + first / 2 : phase_start_[2] + first / 2;
+}
+
+void Nlgs::gather(const std::vector<ContactRow>& rows, const BodyState& state, const std::vector<ShapeKind>& shape,
+                  const std::vector<Mat3>& inverse_mass, const std::vector<Mat3>& inverse_inertia, double reach) {
+  const int slabs = slab_count(rows, state, shape, inverse_mass, reach);
+  phase_start_ = {0, slabs, slabs + slabs / 2, slabs + slabs / 2 + (slabs - 1) / 2};
+  const int groups = slabs == 1 ? 1 : phase_start_[3] + 1;
+
+  // bodies: the particles slab after slab, then the rest, each in scene order
+  const std::size_t bodies = state.position.size();
+  keys_.resize(bodies);
+  for (std::size_t b = 0; b < bodies; ++b) keys_[b] = slab_of_[b] >= 0 ? slab_of_[b] : slabs;
+  sort_by_key(keys_, slabs + 1, key_start_, key_next_, scene_body_);
+  solver_body_.resize(bodies);
+  velocity_.resize(bodies);
+  angular_velocity_.resize(bodies);
+  inverse_mass_.resize(bodies);
+  inverse_inertia_.resize(bodies);
+  moves_.resize(bodies);
+  for (std::size_t k = 0; k < bodies; ++k) {
+    const auto b = std::size_t(scene_body_[k]);
+    solver_body_[b] = int(k);
+    velocity_[k] = state.velocity[b];
+    angular_velocity_[k] = state.angular_velocity[b];
+    inverse_mass_[k] = inverse_mass[b];
+    inverse_inertia_[k] = inverse_inertia[b];
+    moves_[k] = !inverse_mass[b].isZero(0);
+  }
+
+  // rows: group after group, each in pair order
+  keys_.resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    keys_[k] = group_of(slab_of_[std::size_t(rows[k].body_a)], slab_of_[std::size_t(rows[k].body_b)], slabs);
+  sort_by_key(keys_, groups, group_start_, key_next_, source_);
+  rows_.resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ContactRow& row = rows_[k];
+    row = rows[std::size_t(source_[k])];
+    row.body_a = solver_body_[std::size_t(row.body_a)];
+    row.body_b = solver_body_[std::size_t(row.body_b)];
+  }
+  group_change_.resize(std::size_t(groups));
+}
+
+void Nlgs::scatter(std::vector<ContactRow>& rows, BodyState& state) const {
+  for (std::size_t k = 0; k < rows_.size(); ++k) rows[std::size_t(source_[k])].impulse = rows_[k].impulse;
+  for (std::size_t k = 0; k < velocity_.size(); ++k) {
+    if (!moves_[k]) continue;
+    state.velocity[std::size_t(scene_body_[k])] = velocity_[k];
+    state.angular_velocity[std::size_t(scene_body_[k])] = angular_velocity_[k];
+  }
+}
+
+Vec3 Nlgs::point_velocity(int body, const Vec3& lever) const {
+  const auto b = static_cast<std::size_t>(body);
+  return velocity_[b] + angular_velocity_[b].cross(lever);
+}
+
+// P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P); a body
+// impulses do not move is left alone (threads share the walls).
+void Nlgs::apply(const ContactRow& row, const Vec3& world) {
+  const auto a = static_cast<std::size_t>(row.body_a);
+  const auto b = static_cast<std::size_t>(row.body_b);
+  if (moves_[b]) {
+    velocity_[b] += inverse_mass_[b] * world;
+    angular_velocity_[b] += inverse_inertia_[b] * row.lever_b.cross(world);
+  }
+  if (moves_[a]) {
+    velocity_[a] -= inverse_mass_[a] * world;
+    angular_velocity_[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
+  }
+}
+
+// The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
+// over the rows, then with nncg the conjugate step. The test is taken on the
+// Gauss-Seidel change alone, and a step ends on a sweep, with every impulse in its
+// cone.
+NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>* trace) {
+  NlgsReport report;
+  if (trace != nullptr) trace->clear();
+  if (rows_.empty()) return report;
+  const bool conjugate_gradients = options.method == SweepMethod::nncg;
+  if (conjugate_gradients) {
+    sweep_start_velocity_ = velocity_;
+    sweep_start_angular_velocity_ = angular_velocity_;
+    direction_velocity_.assign(velocity_.size(), Vec3::Zero());
+    direction_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
+  }
+  report.converged = false;
+  ConjugateStep conjugate;
+  double previous_change = 0;
+  double traced_seconds = 0;
+  Clock::time_point sweeps_start = Clock::now();
+  for (int sweep_count = 1; sweep_count <= options.max_sweeps; ++sweep_count) {
+    const SweepChange change = sweep(conjugate, options.local);
+    report.sweeps = sweep_count;
+    report.residual = change.value(options.norm);
+    if (trace != nullptr) {
+      traced_seconds += seconds_since(sweeps_start);
+      trace->push_back({sweep_count, traced_seconds, natural_map_residual()});
+      sweeps_start = Clock::now();
+    }
+    if (report.residual <= options.tolerance) {
+      report.converged = true;
+      break;
+    }
+    if (conjugate_gradients && sweep_count < options.max_sweeps) {
+      const double change_squared = change.change_squared();
+      conjugate.pending = true;
+      conjugate.beta = previous_change > 0 ? change_squared / previous_change : 0;
+      conjugate.restart = conjugate.beta > 1;
+      conjugate_bodies(conjugate);
+      previous_change = change_squared;
+    }
+  }
+  report.natural_residual = natural_map_residual();
+  return report;
+}
+
+// NNCG (Silcowitz, Niebe & Erleben 2010). A sweep maps r_k to r_k + dr_k, so -dr_k
+// is a preconditioned gradient of the problem, and successive sweeps are combined as
+// Fletcher-Reeves combines gradients:
+//   beta_k = |dr_k|^2 / |dr_{k-1}|^2    (each contact's W norm, as the stopping test)
+//   beta_k <= 1:  r += beta_k p_{k-1},  p_k = beta_k p_{k-1} + dr_k
+//   beta_k > 1:   the sweeps stopped shrinking: restart, p_k = 0
+// (p_1 = dr_1). Applied to the rows, that step would cost one more pass over them
+// per sweep; but its velocity change is M^-1 H (beta p) = beta D with D = M^-1 H p
+// per body, and D follows p: D_k = beta_k D_{k-1} + M^-1 H dr_k, the last term
+// being what sweep k changed the velocities by. So the bodies take the step here,
+// at once, and each row its part r += beta p, p = beta p + dr just before the next
+// sweep solves it (sweep_group), the velocities it reads already stepped. The step
+// may leave an impulse outside its cone; the row's solve projects it back.
+void Nlgs::conjugate_bodies(const ConjugateStep& conjugate) {
+  // serial: once per sweep, a parallel region's start and barrier cost more than the loop
+  for (std::size_t b = 0; b < velocity_.size(); ++b) {
+    if (!moves_[b]) continue;
+    const Vec3 swept = velocity_[b] - sweep_start_velocity_[b];
+    const Vec3 swept_angular = angular_velocity_[b] - sweep_start_angular_velocity_[b];
+    if (conjugate.restart) {
+      direction_velocity_[b].setZero();
+      direction_angular_velocity_[b].setZero();
+    } else {
+      velocity_[b] += conjugate.beta * direction_velocity_[b];
+      angular_velocity_[b] += conjugate.beta * direction_angular_velocity_[b];
+      direction_velocity_[b] = conjugate.beta * direction_velocity_[b] + swept;
+      direction_angular_velocity_[b] = conjugate.beta * direction_angular_velocity_[b] + swept_angular;
+    }
+    sweep_start_velocity_[b] = velocity_[b];
+    sweep_start_angular_velocity_[b] = angular_velocity_[b];
+  }
+}
+
+// The groups phase after phase, each phase's on the threads, the stopping test's
+// sums merged in group order.
+SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local) {
+  const int groups = this->groups();
+  if (groups == 1) return sweep_group(0, conjugate, local);
+#pragma omp parallel
+  {
+    for (int phase = 0; phase < 3; ++phase) {
+#pragma omp for schedule(dynamic, 1)
+      for (int group = phase_start_[std::size_t(phase)]; group < phase_start_[std::size_t(phase) + 1]; ++group)
+        group_change_[std::size_t(group)] = sweep_group(group, conjugate, local);
+    }
+#pragma omp single
+    group_change_[std::size_t(groups - 1)] = sweep_group(groups - 1, conjugate, local);
+  }
+  SweepChange change;
+  for (const SweepChange& group_change : group_change_) change.absorb(group_change);
+  return change;
+}
+
+// One Gauss-Seidel pass over a group: each row solved exactly with the others
+// frozen, from the velocity the bodies have now minus its own impulse's part,
+//   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
+// and the change applied to both bodies at once. A pending conjugate step first
+// takes the row's share (conjugate_bodies).
+SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local) {
+  SweepChange change;
+  const auto first = static_cast<std::size_t>(group_start_[std::size_t(group)]);
+  const auto last = static_cast<std::size_t>(group_start_[std::size_t(group) + 1]);
+  for (std::size_t k = first; k < last; ++k) {
+    ContactRow& row = rows_[k];
+    if (conjugate.pending) {
+      if (conjugate.restart) {
+        row.direction.setZero();
+      } else {
+        const Vec3 push = conjugate.beta * row.direction;
+        row.impulse += push;
+        row.direction = push + row.sweep_change;
+      }
+    }
+    const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
+    const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
+    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+    const Mat3& delassus = row.local.delassus;
+    if (row.friction == 0) {
+      // the normal unknown only: neither tangential velocity nor tangential impulse is formed
+      const Vec3 normal_axis = row.frame.col(0);
+      const double normal_velocity = normal_axis.dot(point_b - point_a);
+      const double normal =
+          solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
+      const double difference = normal - row.impulse[0];
+      if (difference != 0) apply(row, difference * normal_axis);
+      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+      row.impulse[0] = normal;
+      row.sweep_change = Vec3(difference, 0, 0);
+    } else {
+      const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+      Vec3 local_velocity = velocity - delassus * row.impulse;
+      local_velocity[0] += row.bias;
+      Vec3 impulse = row.impulse;
+      solve_coulomb_contact(row.local, local_velocity, row.friction, local, impulse);
+      const Vec3 difference = impulse - row.impulse;
+      if (!difference.isZero(0)) apply(row, row.frame * difference);
+      change.add(difference, impulse, delassus, velocity_scale_squared);
+      row.impulse = impulse;
+      row.sweep_change = difference;
+    }
+  }
+  return change;
+}
+
+double Nlgs::natural_map_residual() const {
+  double error_squared = 0;
+  double free_squared = 0;
+  for (const ContactRow& row : rows_) {
+    Vec3 velocity = row.frame.transpose() * (point_velocity(row.body_b, row.lever_b) - point_velocity(row.body_a, row.lever_a));
+    velocity[0] += row.bias;
+    error_squared += natural_map(row.impulse, velocity, row.friction).squaredNorm();
+    Vec3 free = row.free_velocity;
+    free[0] += row.bias;
+    free_squared += free.squaredNorm();
+  }
+  return std::sqrt(error_squared) / (1 + std::sqrt(free_squared));
+}
+
+}  // namespace polyshear
