@@ -52,6 +52,23 @@ LocalBlock local_block(const Mat3& delassus);
 int solve_coulomb_contact(const LocalBlock& block, const Vec3& free_velocity, double friction,
                           const LocalSolverOptions& options, Vec3& impulse);
 
+// The same contact when W = diag(W_nn, w, w) (block.decoupled, every sphere):
+//   q_n >= 0:                         r = 0 (it separates);
+//   |q_t| / w <= mu (-q_n / W_nn):    r = -(q_n / W_nn, q_t / w), u = 0 (it sticks);
+//   otherwise it slides, u_t = q_t + w r_t staying along q_t:
+//                                     r_n = -q_n / W_nn,  r_t = -mu r_n q_t / |q_t|.
+// Inline, for the sweep's most frequent row; the general solver's answers to rounding.
+inline Vec3 solve_decoupled_contact(const Mat3& delassus, const Vec3& free_velocity, double friction) {
+  if (free_velocity[0] >= 0) return Vec3::Zero();
+  const double normal = -free_velocity[0] / delassus(0, 0);
+  const double tangent_speed = free_velocity.tail<2>().norm();
+  const double limit = friction * normal;
+  if (tangent_speed <= limit * delassus(1, 1))
+    return Vec3(normal, -free_velocity[1] / delassus(1, 1), -free_velocity[2] / delassus(1, 1));
+  const double scale = -limit / tangent_speed;
+  return Vec3(normal, scale * free_velocity[1], scale * free_velocity[2]);
+}
+
 // Frictionless contact, normal unknown only: r_n = max(0, -q_n / W_nn).
 inline double solve_normal_contact(double delassus_nn, double free_normal_velocity) {
   return free_normal_velocity >= 0 ? 0.0 : -free_normal_velocity / delassus_nn;

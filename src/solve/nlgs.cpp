@@ -283,7 +283,10 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
       Vec3 local_velocity = velocity - delassus * row.impulse;
       local_velocity[0] += row.bias;
       Vec3 impulse = row.impulse;
-      solve_coulomb_contact(row.local, local_velocity, row.friction, local, impulse);
+      if (row.local.decoupled)
+        impulse = solve_decoupled_contact(delassus, local_velocity, row.friction);
+      else
+        solve_coulomb_contact(row.local, local_velocity, row.friction, local, impulse);
       const Vec3 difference = impulse - row.impulse;
       if (!difference.isZero(0)) apply(row, row.frame * difference);
       change.add(difference, impulse, delassus, velocity_scale_squared);
