@@ -2,6 +2,7 @@
 // equilibrium, the balance of internal and wall stresses, the shear's loading.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -135,8 +136,15 @@ TEST_F(CompressedPacking, ShearDrivesTheTopWallAndHoldsTheLateralStress) {
   const ShearReference reference = shear_reference(*packing_);
   MoreauJean stepper(packing_->scene, StepOptions{});
   const int steps = 150;
+  const int averaged = 50;  // one step's wall stresses swing by up to 45 % (either sweep method)
   StepReport report;
-  for (int step = 0; step < steps; ++step) report = stepper.step();
+  std::array<double, 4> mean_lateral{};
+  for (int step = 0; step < steps; ++step) {
+    report = stepper.step();
+    if (step < steps - averaged) continue;
+    const auto walls = wall_stresses(*packing_, stepper);
+    for (std::size_t k = 0; k < 4; ++k) mean_lateral[k] += walls[k] / averaged;
+  }
   const SeriesRow row = measure_shear(*packing_, stepper, report, reference, shear);
   const double travelled = shear.velocity * steps * StepOptions{}.time_step;
   EXPECT_NEAR(reference.extent.z() - row.extent.z(), travelled, 1e-12);
@@ -145,7 +153,7 @@ TEST_F(CompressedPacking, ShearDrivesTheTopWallAndHoldsTheLateralStress) {
   EXPECT_GT(row.epsq, 0);
   EXPECT_GT(row.q, 0);
   EXPECT_GT(row.stress(2, 2), row.stress(0, 0));  // compression along z is the major stress
-  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(row.wall_stress[k] / shear.confining, 1, 0.1) << "wall " << k;
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(mean_lateral[k] / shear.confining, 1, 0.1) << "wall " << k;
   EXPECT_GT(row.inertial_number, 0);
 }
 
