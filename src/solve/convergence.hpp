@@ -42,9 +42,13 @@ struct NlgsOptions {
 class SweepChange {
  public:
   void add(const Vec3& change, const Vec3& impulse, const Mat3& delassus, double velocity_scale_squared) {
-    const double change_squared = std::max(0.0, change.dot(delassus * change));
-    count_change(change_squared, delassus(0, 0), velocity_scale_squared);
-    impulse_sum_ += std::max(0.0, impulse.dot(delassus * impulse));
+    add_products(change.dot(delassus * change), impulse.dot(delassus * impulse), delassus(0, 0),
+                 velocity_scale_squared);
+  }
+  // the same from dr^T W dr and r^T W r, when the sweep has formed W dr and W r already
+  void add_products(double change_squared, double impulse_squared, double delassus_nn, double velocity_scale_squared) {
+    count_change(std::max(0.0, change_squared), delassus_nn, velocity_scale_squared);
+    impulse_sum_ += std::max(0.0, impulse_squared);
     ++count_;
   }
   void add_normal(double change, double impulse, double delassus_nn, double velocity_scale_squared) {

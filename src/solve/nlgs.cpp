@@ -279,8 +279,10 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
       row.impulse[0] = normal;
       row.sweep_change = Vec3(difference, 0, 0);
     } else {
+      // W r and W dr serve the local velocity and the stopping test's sums alike
       const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
-      Vec3 local_velocity = velocity - delassus * row.impulse;
+      const Vec3 w_impulse = delassus * row.impulse;
+      Vec3 local_velocity = velocity - w_impulse;
       local_velocity[0] += row.bias;
       Vec3 impulse = row.impulse;
       if (row.local.decoupled)
@@ -289,7 +291,9 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
         solve_coulomb_contact(row.local, local_velocity, row.friction, local, impulse);
       const Vec3 difference = impulse - row.impulse;
       if (!difference.isZero(0)) apply(row, row.frame * difference);
-      change.add(difference, impulse, delassus, velocity_scale_squared);
+      const Vec3 w_difference = delassus * difference;
+      change.add_products(difference.dot(w_difference), impulse.dot(w_impulse + w_difference), delassus(0, 0),
+                          velocity_scale_squared);
       row.impulse = impulse;
       row.sweep_change = difference;
     }
