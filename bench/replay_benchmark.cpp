@@ -3,7 +3,7 @@
 //   polyshear_bench replay record PACKING.h5 -o REPLAY.h5 [--particles N] [--settle S]
 //                                 [--warm-up M] [--steps K] [--fclib DIR]
 //   polyshear_bench replay solve REPLAY.h5 [--variant SPEC]... [--repeats R] [--problems N]
-//                                [--csv TRACES.csv]
+//                                [--csv TRACES.csv] [--targets TRACES.csv]
 //
 // `record` builds the packing benchmark's dense shear (tiling.hpp; the pipeline's
 // default physics), settles it for S steps under isotropic sigma0, shears it for M
@@ -20,7 +20,10 @@
 // whatever the variant's own stopping test), and the time each variant needs to
 // reach the residual the first variant reached on the same problem (the first
 // sweep at or below it; the residual is traced after every sweep and its own cost
-// is not timed). Times are medians over the repeats.
+// is not timed). Times are medians over the repeats. With --targets the reference is
+// instead the first variant of another run (of another build: today's main against
+// a change), read from its --csv file: each problem's last traced residual is the
+// target, and its time (median over that run's repeats) the time speed-ups divide.
 //
 // A variant SPEC is a method, then options after colons:
 //   gs | nncg             Gauss-Seidel sweeps, or NNCG (convergence.hpp)
@@ -30,6 +33,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -145,7 +149,51 @@ struct SolveOptions {
   int repeats = 3;
   int problems = 0;  // 0: every recorded step
   std::string csv;
+  std::string targets;
 };
+
+// The first variant of a --csv file: per problem, its last traced residual and the
+// median over repeats of its time.
+struct Reference {
+  std::vector<double> residual;
+  std::vector<double> seconds;
+};
+
+Reference read_reference(const std::string& path, std::size_t problems) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot be read");
+  std::string line;
+  std::getline(file, line);
+  if (line != "variant,problem,repeat,sweeps,seconds,natural_residual")
+    throw std::runtime_error(path + ": not a 'replay solve --csv' file (its header is '" + line + "')");
+  // the last traced point of every (problem, repeat) of the first variant
+  std::vector<std::vector<std::pair<double, double>>> last(problems);
+  std::string first_variant, previous_key;
+  for (int number = 2; std::getline(file, line); ++number) {
+    std::stringstream fields(line);
+    std::string variant, problem, repeat, sweeps, seconds, residual;
+    if (!std::getline(fields, variant, ',') || !std::getline(fields, problem, ',') ||
+        !std::getline(fields, repeat, ',') || !std::getline(fields, sweeps, ',') ||
+        !std::getline(fields, seconds, ',') || !std::getline(fields, residual))
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected six fields");
+    if (first_variant.empty()) first_variant = variant;
+    const auto index = static_cast<std::size_t>(std::stoul(problem));
+    if (variant != first_variant || index >= problems) continue;
+    const std::string key = problem + "," + repeat;
+    if (key != previous_key) last[index].emplace_back();
+    last[index].back() = {std::stod(seconds), std::stod(residual)};
+    previous_key = key;
+  }
+  Reference reference;
+  for (std::size_t k = 0; k < problems; ++k) {
+    if (last[k].empty()) throw std::runtime_error(path + ": no trace of problem " + std::to_string(k));
+    std::vector<double> times;
+    for (const auto& point : last[k]) times.push_back(point.first);
+    reference.seconds.push_back(median(times));
+    reference.residual.push_back(last[k].front().second);
+  }
+  return reference;
+}
 
 struct Outcome {
   int sweeps = 0;
@@ -162,6 +210,7 @@ int solve(const SolveOptions& options) {
       options.problems > 0 ? std::min(replay.steps.size(), std::size_t(options.problems)) : replay.steps.size();
   if (problems == 0) throw std::runtime_error(options.replay + ": no recorded steps");
   std::vector<std::vector<Outcome>> outcomes(problems, std::vector<Outcome>(variants.size()));
+  const Reference given = options.targets.empty() ? Reference{} : read_reference(options.targets, problems);
   std::vector<int> points(problems, 0);
   std::ofstream csv;
   if (!options.csv.empty()) {
@@ -188,7 +237,8 @@ int solve(const SolveOptions& options) {
         outcome.sweeps = report.sweeps;
         outcome.natural_residual = report.natural_residual;
         outcome.seconds.push_back(trace.empty() ? 0.0 : trace.back().seconds);
-        outcome.to_reference.push_back(time_to(trace, outcomes[problem][0].natural_residual));
+        const double target = given.residual.empty() ? outcomes[problem][0].natural_residual : given.residual[problem];
+        outcome.to_reference.push_back(time_to(trace, target));
         points[problem] = report.contact_points;
         if (csv)
           for (const SolveTracePoint& point : trace)
@@ -201,7 +251,11 @@ int solve(const SolveOptions& options) {
               options.replay.c_str(), problems, replay.packing.particles,
               median(std::vector<double>(points.begin(), points.end())), omp_get_max_threads());
   std::printf("repeats       %d (times: medians over repeats, then over problems)\n", options.repeats);
-  std::printf("target        each problem's natural-map residual reached by '%s'\n", variants[0].spec.c_str());
+  if (given.residual.empty())
+    std::printf("target        each problem's natural-map residual reached by '%s'\n", variants[0].spec.c_str());
+  else
+    std::printf("target        each problem's residual and time in %s (medians %.3e, %.4g s)\n",
+                options.targets.c_str(), median(given.residual), median(given.seconds));
   std::printf("%-28s %8s %11s %14s %9s %14s %9s\n", "variant", "sweeps", "seconds", "natural res.", "reached",
               "s to target", "speed-up");
   for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -216,7 +270,8 @@ int solve(const SolveOptions& options) {
       to_target.push_back(time);
       if (time < std::numeric_limits<double>::infinity()) {
         ++reached;
-        speed_ups.push_back(median(outcomes[problem][0].to_reference) / time);
+        const double reference_time = given.seconds.empty() ? median(outcomes[problem][0].to_reference) : given.seconds[problem];
+        speed_ups.push_back(reference_time / time);
       } else {
         speed_ups.push_back(0);
       }
@@ -224,7 +279,7 @@ int solve(const SolveOptions& options) {
     std::printf("%-28s %8.0f %11.4g %14.3e %5d/%-3zu %14.4g %9.2f\n", variants[v].spec.c_str(), median(sweeps),
                 median(seconds), median(residuals), reached, problems, median(to_target), median(speed_ups));
   }
-  std::printf("(speed-up: median over problems of the first variant's time to target over this one's; a "
+  std::printf("(speed-up: median over problems of the reference's time to target over this one's; a "
               "problem never reached counts 0)\n");
   return 0;
 }
@@ -263,6 +318,9 @@ int replay_main(int argc, char** argv) {
       ->capture_default_str();
   solve_command->add_option("--problems", solve_options.problems, "replay only the first N steps (0: all)")
       ->check(CLI::NonNegativeNumber);
+  solve_command->add_option("--targets", solve_options.targets,
+                            "take each problem's target residual from this --csv file of another run")
+      ->check(CLI::ExistingFile);
   solve_command->add_option("--csv", solve_options.csv, "write every traced sweep: variant,problem,repeat,sweeps,"
                                                         "seconds,natural_residual");
   try {
