@@ -49,6 +49,7 @@
 #include "io/replay_file.hpp"
 #include "modes.hpp"
 #include "protocol/loading.hpp"
+#include "protocol/measure.hpp"
 #include "tiling.hpp"
 
 namespace polyshear::bench {
@@ -198,6 +199,7 @@ Reference read_reference(const std::string& path, std::size_t problems) {
 struct Outcome {
   int sweeps = 0;
   double natural_residual = 0;
+  double q_over_p = 0;                // of the internal stress the impulses give
   std::vector<double> seconds;        // [repeats] of the whole solve
   std::vector<double> to_reference;   // [repeats] to the first variant's residual
 };
@@ -225,7 +227,8 @@ int solve(const SolveOptions& options) {
       for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
       if (repeat > 0 && (repeat + problem) % 2 == 1) std::reverse(order.begin(), order.end());
       for (std::size_t v : order) {
-        Scene scene = replay.packing.scene;
+        Packing packing = replay.packing;
+        Scene& scene = packing.scene;
         scene.state = replay.steps[problem].state;
         StepOptions step_options = replay.options;
         step_options.nlgs = variants[v].nlgs;
@@ -236,6 +239,8 @@ int solve(const SolveOptions& options) {
         Outcome& outcome = outcomes[problem][v];
         outcome.sweeps = report.sweeps;
         outcome.natural_residual = report.natural_residual;
+        const StressInvariants stress = invariants(internal_stress(packing, stepper));
+        outcome.q_over_p = stress.q / stress.p;
         outcome.seconds.push_back(trace.empty() ? 0.0 : trace.back().seconds);
         const double target = given.residual.empty() ? outcomes[problem][0].natural_residual : given.residual[problem];
         outcome.to_reference.push_back(time_to(trace, target));
@@ -256,14 +261,16 @@ int solve(const SolveOptions& options) {
   else
     std::printf("target        each problem's residual and time in %s (medians %.3e, %.4g s)\n",
                 options.targets.c_str(), median(given.residual), median(given.seconds));
-  std::printf("%-28s %8s %11s %14s %9s %14s %9s\n", "variant", "sweeps", "seconds", "natural res.", "reached",
-              "s to target", "speed-up");
+  std::printf("%-28s %8s %11s %14s %9s %14s %9s %9s %11s\n", "variant", "sweeps", "seconds", "natural res.",
+              "reached", "s to target", "speed-up", "q/p", "|dq/p| last");
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    std::vector<double> sweeps, seconds, residuals, to_target, speed_ups;
+    std::vector<double> sweeps, seconds, residuals, to_target, speed_ups, ratios, ratio_errors;
     int reached = 0;
     for (std::size_t problem = 0; problem < problems; ++problem) {
       const Outcome& outcome = outcomes[problem][v];
       sweeps.push_back(outcome.sweeps);
+      ratios.push_back(outcome.q_over_p);
+      ratio_errors.push_back(std::abs(outcome.q_over_p - outcomes[problem].back().q_over_p));
       seconds.push_back(median(outcome.seconds));
       residuals.push_back(outcome.natural_residual);
       const double time = median(outcome.to_reference);
@@ -276,11 +283,13 @@ int solve(const SolveOptions& options) {
         speed_ups.push_back(0);
       }
     }
-    std::printf("%-28s %8.0f %11.4g %14.3e %5d/%-3zu %14.4g %9.2f\n", variants[v].spec.c_str(), median(sweeps),
-                median(seconds), median(residuals), reached, problems, median(to_target), median(speed_ups));
+    std::printf("%-28s %8.0f %11.4g %14.3e %5d/%-3zu %14.4g %9.2f %9.5f %11.2e\n", variants[v].spec.c_str(),
+                median(sweeps), median(seconds), median(residuals), reached, problems, median(to_target),
+                median(speed_ups), median(ratios), median(ratio_errors));
   }
   std::printf("(speed-up: median over problems of the reference's time to target over this one's; a "
-              "problem never reached counts 0)\n");
+              "problem never reached counts 0. q/p: of the internal stress of the step's impulses; |dq/p| last: "
+              "its distance to the last variant's, median over problems)\n");
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace polyshear::apps {
 
@@ -16,6 +17,12 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
       ->capture_default_str();
   command.add_option("--max-sweeps", flags.step.nlgs.max_sweeps, "NLGS sweep cap per step")
       ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  command.add_option("--sweep-method", flags.sweep_method,
+                   "nncg: Gauss-Seidel sweeps combined by nonsmooth nonlinear conjugate gradients (Silcowitz et al. "
+                   "2010), 2-2.5x faster to the same residual on the study's shears; gauss_seidel: plain sweeps "
+                   "(LMGC90's NLGS), which alone keep a resting hyperstatic stack's impulses exact step after step")
+      ->check(CLI::IsMember({"nncg", "gauss_seidel"}))
       ->capture_default_str();
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
       ->check(CLI::Range(0.0, 1e6))
@@ -56,6 +63,7 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
 
 StepOptions resolved_step_options(const SteppingFlags& flags) {
   StepOptions options = flags.step;
+  options.nlgs.method = flags.sweep_method == "gauss_seidel" ? SweepMethod::gauss_seidel : SweepMethod::nncg;
   if (flags.gravity.size() == 1) {
     options.gravity = Vec3(0, 0, -flags.gravity[0]);
   } else if (flags.gravity.size() == 3) {
@@ -75,6 +83,7 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"theta", step.theta},
           {"tolerance", step.nlgs.tolerance},
           {"max_sweeps", step.nlgs.max_sweeps},
+          {"sweep_method", step.nlgs.method == SweepMethod::nncg ? "nncg" : "gauss_seidel"},
           {"gravity", {step.gravity.x(), step.gravity.y(), step.gravity.z()}},
           {"alert_distance", step.alert_distance},
           {"margin", step.margin},

@@ -83,6 +83,7 @@ def physics_flags(physics):
         f"--friction {physics['friction']} --wall-friction {physics['wall_friction']}"
         f" --restitution {physics['restitution']} --dt {physics['dt']} --theta {physics['theta']}"
         f" --tolerance {physics['tolerance']} --max-sweeps {physics['max_sweeps']}"
+        f" --sweep-method {physics['sweep_method']}"
         f" --gravity {physics['gravity']} --confining {physics['confining']}"
         f" --face-points {physics['face_points']} --feature-tolerance {physics['feature_tolerance']}"
         f" --wall-speed-limit {physics['wall_speed_limit']} --margin {margin}"

@@ -244,6 +244,14 @@ properties:
         maximum: 100000000
         default: 1000
         description: NLGS sweep cap per step
+      sweep_method:
+        type: string
+        enum: [nncg, gauss_seidel]
+        default: nncg
+        description: >-
+          how the NLGS sweeps are combined: nncg (nonsmooth nonlinear conjugate gradients over
+          Gauss-Seidel sweeps, 2-2.5x faster to the same residual on the study's shears) or
+          gauss_seidel (plain sweeps, LMGC90's NLGS)
       gravity:
         type: number
         minimum: 0
