@@ -200,6 +200,7 @@ struct Outcome {
   int sweeps = 0;
   double natural_residual = 0;
   double q_over_p = 0;                // of the internal stress the impulses give
+  double sliding = 0;                 // share of the loaded frictional points on their cone's edge
   std::vector<double> seconds;        // [repeats] of the whole solve
   std::vector<double> to_reference;   // [repeats] to the first variant's residual
 };
@@ -241,6 +242,13 @@ int solve(const SolveOptions& options) {
         outcome.natural_residual = report.natural_residual;
         const StressInvariants stress = invariants(internal_stress(packing, stepper));
         outcome.q_over_p = stress.q / stress.p;
+        int loaded = 0, on_edge = 0;
+        for (const ContactRow& row : stepper.contact_rows()) {
+          if (row.friction == 0 || !(row.impulse[0] > 0)) continue;
+          ++loaded;
+          on_edge += row.impulse.tail<2>().norm() >= (1 - 1e-6) * row.friction * row.impulse[0];
+        }
+        outcome.sliding = loaded > 0 ? double(on_edge) / loaded : 0.0;
         outcome.seconds.push_back(trace.empty() ? 0.0 : trace.back().seconds);
         const double target = given.residual.empty() ? outcomes[problem][0].natural_residual : given.residual[problem];
         outcome.to_reference.push_back(time_to(trace, target));
@@ -261,15 +269,16 @@ int solve(const SolveOptions& options) {
   else
     std::printf("target        each problem's residual and time in %s (medians %.3e, %.4g s)\n",
                 options.targets.c_str(), median(given.residual), median(given.seconds));
-  std::printf("%-28s %8s %11s %14s %9s %14s %9s %9s %11s\n", "variant", "sweeps", "seconds", "natural res.",
-              "reached", "s to target", "speed-up", "q/p", "|dq/p| last");
+  std::printf("%-28s %8s %11s %14s %9s %14s %9s %9s %11s %8s\n", "variant", "sweeps", "seconds", "natural res.",
+              "reached", "s to target", "speed-up", "q/p", "|dq/p| last", "sliding");
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    std::vector<double> sweeps, seconds, residuals, to_target, speed_ups, ratios, ratio_errors;
+    std::vector<double> sweeps, seconds, residuals, to_target, speed_ups, ratios, ratio_errors, sliding;
     int reached = 0;
     for (std::size_t problem = 0; problem < problems; ++problem) {
       const Outcome& outcome = outcomes[problem][v];
       sweeps.push_back(outcome.sweeps);
       ratios.push_back(outcome.q_over_p);
+      sliding.push_back(outcome.sliding);
       ratio_errors.push_back(std::abs(outcome.q_over_p - outcomes[problem].back().q_over_p));
       seconds.push_back(median(outcome.seconds));
       residuals.push_back(outcome.natural_residual);
@@ -283,13 +292,14 @@ int solve(const SolveOptions& options) {
         speed_ups.push_back(0);
       }
     }
-    std::printf("%-28s %8.0f %11.4g %14.3e %5d/%-3zu %14.4g %9.2f %9.5f %11.2e\n", variants[v].spec.c_str(),
+    std::printf("%-28s %8.0f %11.4g %14.3e %5d/%-3zu %14.4g %9.2f %9.5f %11.2e %8.4f\n", variants[v].spec.c_str(),
                 median(sweeps), median(seconds), median(residuals), reached, problems, median(to_target),
-                median(speed_ups), median(ratios), median(ratio_errors));
+                median(speed_ups), median(ratios), median(ratio_errors), median(sliding));
   }
   std::printf("(speed-up: median over problems of the reference's time to target over this one's; a "
               "problem never reached counts 0. q/p: of the internal stress of the step's impulses; |dq/p| last: "
-              "its distance to the last variant's, median over problems)\n");
+              "its distance to the last variant's, median over problems; sliding: the share of loaded frictional points "
+              "with |r_t| >= (1 - 1e-6) mu r_n)\n");
   return 0;
 }
 

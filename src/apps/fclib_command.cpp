@@ -18,7 +18,7 @@ struct FclibOptions {
   Criterion criterion = Criterion::natural;
   double tolerance = 1e-6;
   int max_sweeps = 2000;
-  SweepMethod method = SweepMethod::nncg;
+  SweepMethod method = SweepMethod::gauss_seidel;
   bool json = false;
 };
 

@@ -19,10 +19,10 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   command.add_option("--sweep-method", flags.sweep_method,
-                   "nncg: Gauss-Seidel sweeps combined by nonsmooth nonlinear conjugate gradients (Silcowitz et al. "
-                   "2010), 2-2.5x faster to the same residual on the study's shears; gauss_seidel: plain sweeps "
-                   "(LMGC90's NLGS), which alone keep a resting hyperstatic stack's impulses exact step after step")
-      ->check(CLI::IsMember({"nncg", "gauss_seidel"}))
+                   "gauss_seidel: plain sweeps (LMGC90's NLGS); nncg: the same sweeps combined by nonsmooth nonlinear "
+                   "conjugate gradients (Silcowitz et al. 2010), 2-2.5x faster to the same residual on the study's "
+                   "shears but with a critical q/p 0.011 higher on 1000 spheres (docs/benchmarks.md)")
+      ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
       ->capture_default_str();
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
       ->check(CLI::Range(0.0, 1e6))

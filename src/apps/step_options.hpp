@@ -16,7 +16,7 @@ struct SteppingFlags {
   StepOptions step;
   ContactLaws laws;
   std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector
-  std::string sweep_method = "nncg";  // nncg | gauss_seidel
+  std::string sweep_method = "gauss_seidel";  // gauss_seidel | nncg
   int threads = 1;
   double progress_interval = 10;  // s of wall time between progress lines
 };

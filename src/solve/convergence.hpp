@@ -24,9 +24,12 @@ enum class ConvergenceNorm { quad, maxm };
 //   gauss_seidel  plain sweeps, each contact solved with the others frozen;
 //   nncg          the same sweeps, each followed by a conjugate-direction step
 //                 (Silcowitz, Niebe & Erleben 2010), restarted when it stops paying:
-//                 the same residual in 2-2.3x less time on the study's shears
-//                 (docs/benchmarks.md, replays). Over-relaxed and symmetric sweeps
-//                 were measured too and lost (same page).
+//                 the same natural-map residual in 2-2.3x less time on the study's
+//                 shears (replays), but whole shears of 1000 spheres came out with a
+//                 critical q/p 0.011 higher than Gauss-Seidel's at the same
+//                 tolerance, beyond the packings' scatter, so it is not the default
+//                 (docs/benchmarks.md). Over-relaxed and symmetric sweeps were
+//                 measured too and lost (same page).
 enum class SweepMethod { gauss_seidel, nncg };
 
 struct NlgsOptions {
@@ -35,7 +38,7 @@ struct NlgsOptions {
   // A capped NLGS carries forces a finite number of contacts per step (Unger et al.
   // 2002): the cap must exceed the number of contact layers across the sample.
   int max_sweeps = 1000;
-  SweepMethod method = SweepMethod::nncg;
+  SweepMethod method = SweepMethod::gauss_seidel;
   LocalSolverOptions local;
 };
 

@@ -246,12 +246,13 @@ properties:
         description: NLGS sweep cap per step
       sweep_method:
         type: string
-        enum: [nncg, gauss_seidel]
-        default: nncg
+        enum: [gauss_seidel, nncg]
+        default: gauss_seidel
         description: >-
-          how the NLGS sweeps are combined: nncg (nonsmooth nonlinear conjugate gradients over
-          Gauss-Seidel sweeps, 2-2.5x faster to the same residual on the study's shears) or
-          gauss_seidel (plain sweeps, LMGC90's NLGS)
+          how the NLGS sweeps are combined: gauss_seidel (plain sweeps, LMGC90's NLGS) or nncg
+          (nonsmooth nonlinear conjugate gradients over the same sweeps: 2-2.5x faster to the same
+          natural-map residual on the study's shears, but its critical-state q/p of 1000 spheres
+          came out 0.011 higher, beyond the packings' scatter: docs/benchmarks.md)
       gravity:
         type: number
         minimum: 0
