@@ -40,6 +40,7 @@ Totals time_steps(MoreauJean& stepper, int steps) {
     totals.pairs += pairs_of(stepper.contact_points());
     totals.candidates += stepper.broad_phase_pair_count();
     totals.point_sweeps += static_cast<double>(report.contact_points) * report.sweeps;
+    totals.natural_residuals.push_back(report.natural_residual);
   }
   totals.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   totals.rebuilds = stepper.broad_phase_rebuilds() - rebuilds_before;
@@ -55,6 +56,12 @@ void print_figures(const Totals& totals, const MoreauJean& stepper, int particle
   std::printf("candidate pairs per particle   %.2f\n", static_cast<double>(totals.candidates) / particle_steps);
   std::printf("sweeps per step                %.1f (steps at the sweep cap %ld)\n",
               static_cast<double>(totals.sweeps) / totals.steps, totals.capped_steps);
+  // the accuracy the steps reached, in the measure common to every sweep method
+  std::vector<double> residuals = totals.natural_residuals;
+  std::sort(residuals.begin(), residuals.end());
+  if (!residuals.empty())
+    std::printf("natural-map residual           median %.3g, largest %.3g\n", residuals[residuals.size() / 2],
+                residuals.back());
   std::printf("broad-phase rebuilds           %ld\n", totals.rebuilds);
   std::printf("largest overlap / d_min        %.3g\n", stepper.largest_overlap() / smallest_diameter);
   std::printf("s per particle-step            %.3g\n", totals.seconds / particle_steps);

@@ -1,6 +1,8 @@
 #pragma once
 // What every packing mode of polyshear_bench measures over its timed steps, and
 // how it prints it: the same figures, in the same words, whatever the packing.
+#include <vector>
+
 #include "solve/moreau_jean.hpp"
 
 namespace polyshear::bench {
@@ -17,6 +19,7 @@ struct Totals {
   long pairs = 0;          // pairs with at least one contact point
   long candidates = 0;     // broad-phase pairs handed to the narrow phase
   long rebuilds = 0;       // broad-phase rebuilds
+  std::vector<double> natural_residuals;  // [steps] each step's natural-map residual
 };
 
 // Steps `stepper` `steps` times before the timed ones; returns their wall-clock seconds.

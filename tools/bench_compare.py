@@ -21,6 +21,11 @@ FIGURES = {
     "point_sweep": r"s per contact-point sweep\s+(\S+)",
     "sweeps": r"sweeps per step\s+(\S+)",
 }
+# printed by some builds only (an older build may lack them)
+OPTIONAL_FIGURES = {
+    "capped": r"steps at the sweep cap (\d+)",
+    "natural_residual": r"natural-map residual\s+median (\S+),",
+}
 
 
 def parse_variant(text):
@@ -42,7 +47,21 @@ def run_once(binary, threads, arguments):
         if not match:
             sys.exit(f"{binary}: no '{key}' figure in its output")
         figures[key] = float(match.group(1))
+    for key, pattern in OPTIONAL_FIGURES.items():
+        match = re.search(pattern, done.stdout)
+        if match:
+            figures[key] = float(match.group(1))
     return figures
+
+
+def optional_figures(figures):
+    """The medians of the optional figures every run of a variant printed."""
+    text = ""
+    if all("capped" in run for run in figures):
+        text += f"; steps at the cap {statistics.median(run['capped'] for run in figures):g}"
+    if all("natural_residual" in run for run in figures):
+        text += f"; natural-map residual {statistics.median(run['natural_residual'] for run in figures):.3g}"
+    return text
 
 
 def main():
@@ -65,7 +84,8 @@ def main():
         print(f"{name:12s} s per particle-step {statistics.median(per_step):.3g} "
               f"(all {', '.join(f'{value:.3g}' for value in per_step)}); "
               f"s per contact-point sweep {statistics.median(run['point_sweep'] for run in figures):.3g}; "
-              f"sweeps per step {statistics.median(run['sweeps'] for run in figures):.1f}")
+              f"sweeps per step {statistics.median(run['sweeps'] for run in figures):.1f}"
+              + optional_figures(figures))
 
 
 if __name__ == "__main__":
