@@ -25,6 +25,7 @@ struct ExtremesOptions {
   double steps_scale = 1;
   std::vector<std::string> only;
   int threads = 1;
+  std::string sweep_method = "gauss_seidel";
   std::string config = "{}";
 };
 
@@ -119,7 +120,8 @@ void run_extremes(const ExtremesOptions& options, const Invocation& invocation) 
   for (const ExtremeCase& extreme : cases) {
     const double done = double(rows.size()) / double(cases.size());
     progress.report(extreme.scene + " " + extreme.parameter + " = " + number(extreme.value), done, true);
-    rows.push_back(run_extreme_case(extreme));
+    rows.push_back(run_extreme_case(extreme, options.sweep_method == "nncg" ? SweepMethod::nncg
+                                                                             : SweepMethod::gauss_seidel));
     const ExtremeRow& row = rows.back();
     if (!row.finished) spdlog::warn("{} {} = {}: did not finish: {}", row.scene, row.parameter, row.value, row.note);
   }
@@ -144,6 +146,9 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
       ->capture_default_str();
   command->add_option("--only", options->only, "run only these scenes (names of the scene column)");
   command->add_option("--threads,-j", options->threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  command->add_option("--sweep-method", options->sweep_method, "how the NLGS combines its sweeps (as in shear)")
+      ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
+      ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_extremes(*options, invocation); });
 }

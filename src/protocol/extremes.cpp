@@ -384,7 +384,7 @@ std::vector<ExtremeCase> extreme_cases(double steps_scale) {
   return cases;
 }
 
-ExtremeRow run_extreme_case(const ExtremeCase& extreme) {
+ExtremeRow run_extreme_case(const ExtremeCase& extreme, SweepMethod method) {
   ExtremeRow row;
   row.scene = extreme.scene;
   row.parameter = extreme.parameter;
@@ -392,6 +392,7 @@ ExtremeRow run_extreme_case(const ExtremeCase& extreme) {
   const auto start = std::chrono::steady_clock::now();
   try {
     ExtremeSetup setup = extreme.build();
+    setup.options.nlgs.method = method;
     row.bodies = setup.packing.particles;
     run_and_measure(setup, row);
     row.finished = true;

@@ -89,8 +89,9 @@ struct ExtremeRow {
 // keeps at least 8 steps).
 std::vector<ExtremeCase> extreme_cases(double steps_scale);
 
-// Builds and runs one case. A failure of the scene (non-finite state, an exception
-// from the engine) is recorded in the row, not thrown.
-ExtremeRow run_extreme_case(const ExtremeCase& extreme);
+// Builds and runs one case, its NLGS combining the sweeps by `method`. A failure of
+// the scene (non-finite state, an exception from the engine) is recorded in the row,
+// not thrown.
+ExtremeRow run_extreme_case(const ExtremeCase& extreme, SweepMethod method = SweepMethod::gauss_seidel);
 
 }  // namespace polyshear

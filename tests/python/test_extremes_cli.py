@@ -28,3 +28,14 @@ def test_an_unknown_scene_is_refused_and_writes_nothing(polyshear, tmp_path):
     assert result.returncode == 1
     assert "no scene named 'cubes'" in result.stderr
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_sweep_method_is_a_flag_and_recorded(polyshear, tmp_path):
+    result = polyshear("extremes", "--only", "friction", "--steps-scale", 0.01, "--sweep-method", "nncg",
+                       "-o", tmp_path / "x.csv")
+    table = pd.read_csv(tmp_path / "x.csv", comment="#")
+    assert table.finished.all() and not table.nan.any()
+    assert "--sweep-method nncg" in provenance_of_csv(tmp_path / "x.csv")["command"]
+    refused = polyshear("extremes", "--sweep-method", "sor", "-o", tmp_path / "y.csv", check=False)
+    assert refused.returncode != 0 and "sweep-method" in refused.stderr
+    assert not (tmp_path / "y.csv").exists()

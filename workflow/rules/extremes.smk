@@ -14,6 +14,7 @@ rule extremes_table:
         markdown=f"{RESULTS}/tradeoff/extremes.md",
     params:
         steps_scale=EXTREMES["steps_scale"],
+        sweep_method=config["physics"]["sweep_method"],
     log:
         f"{LOGS}/extremes_table.log",
     benchmark:
@@ -23,6 +24,7 @@ rule extremes_table:
         "../envs/polyshear.yaml"
     shell:
         "{input.program} extremes --steps-scale {params.steps_scale} --threads {threads}"
+        " --sweep-method {params.sweep_method}"
         " -o {output.csv} --markdown {output.markdown} > {log} 2>&1"
 
 
