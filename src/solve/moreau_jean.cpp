@@ -338,7 +338,6 @@ void MoreauJean::prepare_rows() {
                    ? contact.gap / (theta * h)
                    : restitution * std::min(start_normal, 0.0) + (1 - theta) / theta * std::max(start_normal, 0.0);
     row.impulse.setZero();
-    row.direction.setZero();
   }
 }
 

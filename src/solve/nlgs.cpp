@@ -106,11 +106,23 @@ void Nlgs::gather(const std::vector<ContactRow>& rows, const BodyState& state, c
     keys_[k] = group_of(slab_of_[std::size_t(rows[k].body_a)], slab_of_[std::size_t(rows[k].body_b)], slabs);
   sort_by_key(keys_, groups, group_start_, key_next_, source_);
   rows_.resize(rows.size());
+  blocks_.resize(rows.size());
+  free_velocity_.resize(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    ContactRow& row = rows_[k];
-    row = rows[std::size_t(source_[k])];
-    row.body_a = solver_body_[std::size_t(row.body_a)];
-    row.body_b = solver_body_[std::size_t(row.body_b)];
+    const ContactRow& source = rows[std::size_t(source_[k])];
+    SweepRow& row = rows_[k];
+    row.body_a = solver_body_[std::size_t(source.body_a)];
+    row.body_b = solver_body_[std::size_t(source.body_b)];
+    row.friction = source.friction;
+    row.bias = source.bias;
+    row.frame = source.frame;
+    row.lever_a = source.lever_a;
+    row.lever_b = source.lever_b;
+    row.delassus = source.local.delassus;
+    row.impulse = source.impulse;
+    row.decoupled = source.local.decoupled;
+    blocks_[k] = source.local;
+    free_velocity_[k] = source.free_velocity;
   }
   group_change_.resize(std::size_t(groups));
 }
@@ -131,7 +143,7 @@ Vec3 Nlgs::point_velocity(int body, const Vec3& lever) const {
 
 // P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P); a body
 // impulses do not move is left alone (threads share the walls).
-void Nlgs::apply(const ContactRow& row, const Vec3& world) {
+void Nlgs::apply(const SweepRow& row, const Vec3& world) {
   const auto a = static_cast<std::size_t>(row.body_a);
   const auto b = static_cast<std::size_t>(row.body_b);
   if (moves_[b]) {
@@ -154,6 +166,8 @@ NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>*
   if (rows_.empty()) return report;
   const bool conjugate_gradients = options.method == SweepMethod::nncg;
   if (conjugate_gradients) {
+    sweep_change_.assign(rows_.size(), Vec3::Zero());
+    direction_.assign(rows_.size(), Vec3::Zero());
     sweep_start_velocity_ = velocity_;
     sweep_start_angular_velocity_ = angular_velocity_;
     direction_velocity_.assign(velocity_.size(), Vec3::Zero());
@@ -161,6 +175,7 @@ NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>*
   }
   report.converged = false;
   ConjugateStep conjugate;
+  conjugate.active = conjugate_gradients;
   double previous_change = 0;
   double traced_seconds = 0;
   Clock::time_point sweeps_start = Clock::now();
@@ -253,20 +268,20 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
   const auto first = static_cast<std::size_t>(group_start_[std::size_t(group)]);
   const auto last = static_cast<std::size_t>(group_start_[std::size_t(group) + 1]);
   for (std::size_t k = first; k < last; ++k) {
-    ContactRow& row = rows_[k];
+    SweepRow& row = rows_[k];
     if (conjugate.pending) {
       if (conjugate.restart) {
-        row.direction.setZero();
+        direction_[k].setZero();
       } else {
-        const Vec3 push = conjugate.beta * row.direction;
+        const Vec3 push = conjugate.beta * direction_[k];
         row.impulse += push;
-        row.direction = push + row.sweep_change;
+        direction_[k] = push + sweep_change_[k];
       }
     }
     const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
     const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
     const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
-    const Mat3& delassus = row.local.delassus;
+    const Mat3& delassus = row.delassus;
     if (row.friction == 0) {
       // the normal unknown only: neither tangential velocity nor tangential impulse is formed
       const Vec3 normal_axis = row.frame.col(0);
@@ -277,7 +292,7 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
       if (difference != 0) apply(row, difference * normal_axis);
       change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
       row.impulse[0] = normal;
-      row.sweep_change = Vec3(difference, 0, 0);
+      if (conjugate.active) sweep_change_[k] = Vec3(difference, 0, 0);
     } else {
       // W r and W dr serve the local velocity and the stopping test's sums alike
       const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
@@ -285,17 +300,17 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
       Vec3 local_velocity = velocity - w_impulse;
       local_velocity[0] += row.bias;
       Vec3 impulse = row.impulse;
-      if (row.local.decoupled)
+      if (row.decoupled)
         impulse = solve_decoupled_contact(delassus, local_velocity, row.friction);
       else
-        solve_coulomb_contact(row.local, local_velocity, row.friction, local, impulse);
+        solve_coulomb_contact(blocks_[k], local_velocity, row.friction, local, impulse);
       const Vec3 difference = impulse - row.impulse;
       if (!difference.isZero(0)) apply(row, row.frame * difference);
       const Vec3 w_difference = delassus * difference;
       change.add_products(difference.dot(w_difference), impulse.dot(w_impulse + w_difference), delassus(0, 0),
                           velocity_scale_squared);
       row.impulse = impulse;
-      row.sweep_change = difference;
+      if (conjugate.active) sweep_change_[k] = difference;
     }
   }
   return change;
@@ -304,11 +319,12 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
 double Nlgs::natural_map_residual() const {
   double error_squared = 0;
   double free_squared = 0;
-  for (const ContactRow& row : rows_) {
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    const SweepRow& row = rows_[k];
     Vec3 velocity = row.frame.transpose() * (point_velocity(row.body_b, row.lever_b) - point_velocity(row.body_a, row.lever_a));
     velocity[0] += row.bias;
     error_squared += natural_map(row.impulse, velocity, row.friction).squaredNorm();
-    Vec3 free = row.free_velocity;
+    Vec3 free = free_velocity_[k];
     free[0] += row.bias;
     free_squared += free.squaredNorm();
   }

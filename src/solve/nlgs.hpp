@@ -37,8 +37,24 @@ struct ContactRow {
   double bias = 0;         // b of the normal law
   Vec3 free_velocity;      // local relative velocity without any impulse of this step
   Vec3 impulse;            // (r_n, r_t1, r_t2) over the step, on body b (body a gets the opposite)
-  Vec3 sweep_change;       // nncg: dr of the last sweep
-  Vec3 direction;          // nncg: the conjugate direction p
+};
+
+// What a Gauss-Seidel sweep reads and writes of one row, kept apart from the rest
+// (Box2D's hot/cold split): 248 bytes against a ContactRow's 408, so that a sweep
+// streams four cache lines a row instead of seven. The coupled solve's W^-1 and
+// scaling, the free velocity and NNCG's vectors are the cold part, read by the few
+// rows or sweeps that need them.
+struct SweepRow {
+  int body_a = -1;         // solver bodies
+  int body_b = -1;
+  double friction = 0;
+  double bias = 0;
+  Mat3 frame;
+  Vec3 lever_a;
+  Vec3 lever_b;
+  Mat3 delassus;           // W
+  Vec3 impulse;
+  bool decoupled = false;  // W = diag(W_nn, w, w): the closed-form solve, no W^-1 read
 };
 
 // One point of a solve's convergence history (see MoreauJean::trace_solves).
@@ -76,6 +92,7 @@ class Nlgs {
   // NNCG's conjugate step after a sweep, applied to the bodies at once and to each
   // row by the next sweep just before it solves that row (nlgs.cpp)
   struct ConjugateStep {
+    bool active = false;   // nncg: the sweeps record dr
     bool pending = false;  // false before the first sweep, and always for gauss_seidel
     bool restart = false;
     double beta = 0;
@@ -88,7 +105,7 @@ class Nlgs {
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
   void conjugate_bodies(const ConjugateStep& conjugate);
   Vec3 point_velocity(int body, const Vec3& lever) const;
-  void apply(const ContactRow& row, const Vec3& world_impulse);  // P on body b, -P on a
+  void apply(const SweepRow& row, const Vec3& world_impulse);  // P on body b, -P on a
 
   // per solver body [bodies], numbered slab after slab, then the bodies no slab holds
   std::vector<int> scene_body_;        // its index in the scene
@@ -105,7 +122,11 @@ class Nlgs {
   std::vector<Vec3> direction_angular_velocity_;
 
   // per row [rows], group after group; bodies as solver indices
-  std::vector<ContactRow> rows_;
+  std::vector<SweepRow> rows_;
+  std::vector<LocalBlock> blocks_;     // the row's W, W^-1 and scaling (the coupled solve's)
+  std::vector<Vec3> free_velocity_;
+  std::vector<Vec3> sweep_change_;     // nncg: dr of the last sweep
+  std::vector<Vec3> direction_;        // nncg: the conjugate direction p
   std::vector<int> source_;            // its index in the gathered rows
   // per group [groups + 1]: its first row; phases [4]: their first group (the last
   // phase is the serial group)

@@ -151,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
 // Five cubes stacked face on face: each interface carries the weight of the cubes
 // above it (the sum over its points; the split among them is not unique). Plain
 // Gauss-Seidel: warm-started, it keeps a resting stack's impulses exactly, step
-// after step (1.4 sweeps a step). NNCG, the default, does not on this stack at
+// after step (1.4 sweeps a step). NNCG (physics.sweep_method nncg) does not on this stack at
 // 1e-10: its conjugate steps carry the tangential impulses along the directions
 // the indeterminacy leaves free, to states where the sweep change measures that
 // drift and stays near 1e-9 for 1e4 sweeps (4 of 20 000 steps at that cap), and
