@@ -138,7 +138,11 @@ int record(const RecordOptions& options) {
     std::snprintf(name, sizeof name, "step-%04d.hdf5", step);
     write_fclib_problem(std::filesystem::path(options.fclib) / name, problem, Eigen::VectorXd(), solution);
   }
-  write_replay(options.output, replay, Provenance{"polyshear_bench replay record " + options.packing, "{}", 0});
+  const std::string command = "polyshear_bench replay record " + options.packing + " --particles " +
+                              std::to_string(options.particles) + " --settle " + std::to_string(options.settle) +
+                              " --warm-up " + std::to_string(options.warm_up) + " --steps " +
+                              std::to_string(options.steps) + " -o " + options.output;
+  write_replay(options.output, replay, Provenance{command, "{}", 0});
   std::printf("wrote %s: %zu steps of %d particles\n", options.output.c_str(), replay.steps.size(),
               replay.packing.particles);
   return 0;
