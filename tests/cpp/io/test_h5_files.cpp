@@ -1,6 +1,8 @@
 // The file conventions: atomic writes, byte-identical content, one-line read errors.
 #include <gtest/gtest.h>
 
+#include "scratch_directory.hpp"
+
 #include <fstream>
 #include <iterator>
 #include <unistd.h>
@@ -13,14 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class H5FilesTest : public ::testing::Test {
+class H5FilesTest : public testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    directory = fs::temp_directory_path() / ("polyshear-io-" + std::to_string(getpid()) + "-" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory);
-  }
-  void TearDown() override { fs::remove_all(directory); }
 
   static std::string bytes_of(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -47,7 +43,6 @@ class H5FilesTest : public ::testing::Test {
     file.commit();
   }
 
-  fs::path directory;
 };
 
 ShapeLibrary cube_library() {

@@ -3,6 +3,8 @@
 // vertices and detected-contacts tables.
 #include <gtest/gtest.h>
 
+#include "scratch_directory.hpp"
+
 #include <unistd.h>
 
 #include "io/packing_file.hpp"
@@ -15,14 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class PackingPolyhedraTest : public ::testing::Test {
+class PackingPolyhedraTest : public testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    directory = fs::temp_directory_path() / ("polyshear-io-poly-" + std::to_string(getpid()) + "-" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory);
-  }
-  void TearDown() override { fs::remove_all(directory); }
 
   static Packing deposit() {
     static const auto shapes = generate_library(12, 5, ShapeGeneratorParams{});
@@ -50,7 +46,6 @@ class PackingPolyhedraTest : public ::testing::Test {
     return "";
   }
 
-  fs::path directory;
 };
 
 TEST_F(PackingPolyhedraTest, RoundTripIsBitIdenticalWithItsHulls) {

@@ -2,6 +2,8 @@
 // again from its state and the stepper's memory, repeats the original step bit for
 // bit; a file that is not a replay is refused with its name.
 #include <gtest/gtest.h>
+
+#include "scratch_directory.hpp"
 #include <unistd.h>
 
 #include "io/h5.hpp"
@@ -14,16 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ReplayFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory = fs::temp_directory_path() / ("polyshear-replay-" + std::to_string(getpid()) + "-" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory);
-  }
-  void TearDown() override { fs::remove_all(directory); }
-  fs::path directory;
-};
+class ReplayFileTest : public testing::ScratchDirectoryTest {};
 
 Packing compressing_spheres() {
   DepositParams params;
