@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   CLI::App app{"polyshear: contact dynamics of polyhedral and spherical packings, and the study of\n"
                "Azema, Radjai & Saussine (2009). One subcommand per stage; `polyshear CMD --help`."};
   app.set_version_flag("--version", std::string(polyshear::build_info::program_version) + " (git " +
-                                        polyshear::build_info::git_commit + ")");
+                                        polyshear::build_info::git_commit + ", physics " +
+                                        polyshear::build_info::physics_version + ")");
   app.require_subcommand(1);
   polyshear::apps::add_shapes_command(app, invocation);
   polyshear::apps::add_deposit_command(app, invocation);

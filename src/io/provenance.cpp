@@ -46,6 +46,7 @@ std::string build_description_json() {
       {"build_type", build_info::build_type}};
   nlohmann::ordered_json description = {{"program_version", build_info::program_version},
                                         {"git_commit", build_info::git_commit},
+                                        {"physics_version", build_info::physics_version},
                                         {"libraries", libraries}};
   return description.dump();
 }
@@ -57,11 +58,13 @@ void write_provenance(const h5::Group& root, const Provenance& provenance) {
   group.set_attribute("seed", static_cast<std::int64_t>(provenance.seed));
   group.set_attribute("program_version", std::string(build_info::program_version));
   group.set_attribute("git_commit", std::string(build_info::git_commit));
+  group.set_attribute("physics_version", std::string(build_info::physics_version));
   group.set_attribute("libraries", nlohmann::json::parse(build_description_json())["libraries"].dump());
 }
 
 std::string provenance_comment(const Provenance& provenance) {
-  return "# polyshear " + std::string(build_info::program_version) + " (git " + build_info::git_commit + ")\n" +
+  return "# polyshear " + std::string(build_info::program_version) + " (git " + build_info::git_commit + ", physics " +
+         build_info::physics_version + ")\n" +
          "# command: " + one_line(provenance.command) + "\n" + "# seed: " + std::to_string(provenance.seed) + "\n" +
          "# config: " + one_line(provenance.config) + "\n";
 }

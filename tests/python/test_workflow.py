@@ -1,7 +1,8 @@
 """The workflow the Snakemake way: partial targets, dry runs, and the build rule."""
+import os
 import shutil
 
-from conftest import ROOT, run_snakemake
+from conftest import PROGRAM, ROOT, run_snakemake
 
 STUDY = "pytest-partial"
 
@@ -39,3 +40,52 @@ def test_replicas_are_runs_from_their_own_seeds():
                      "8 results/pytest-replicas/S1-r2/deposit.h5", "8 results/pytest-replicas/S2-r2/deposit.h5",
                      "9 results/pytest-replicas/S1-r3/deposit.h5", "9 results/pytest-replicas/S2-r3/deposit.h5"]
     assert "results/pytest-replicas/tables/S2-r3_snapshots.csv" in result.stdout
+
+
+def planned_rules(dry_run_stdout):
+    """The rule names of the jobs a dry run (`snakemake -n`) plans."""
+    return sorted(line.split()[1].rstrip(":") for line in dry_run_stdout.splitlines() if line.startswith("rule "))
+
+
+def restore(stats, texts):
+    """Puts files back as they were: their text, then their timestamps."""
+    for path, text in texts.items():
+        path.write_text(text)
+    for path, stat in stats.items():
+        os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+
+def test_reruns_follow_what_changed_in_meaning(tmp_path):
+    study = "pytest-reruns"
+    shutil.rmtree(ROOT / "results" / study, ignore_errors=True)
+    target = f"results/{study}/S2/compress.h5"
+    args = [target, "--configfile", "config/smoke.yaml", "--config", f"study={study}", "-c", "1"]
+    source = ROOT / "src" / "solve" / "nlgs.cpp"
+    physics_version = ROOT / "PHYSICS_VERSION"
+    kept = {path: path.stat() for path in (source, physics_version, PROGRAM)}
+    kept_text = {path: path.read_text() for path in (source, physics_version)}
+    try:
+        finished = run_snakemake(*args)
+        assert finished.returncode == 0, finished.stderr
+        # a comment edited in a source and the program rebuilt (newer than every output)
+        # plan nothing
+        source.write_text(kept_text[source] + "// a test's comment\n")
+        os.utime(PROGRAM)
+        assert "Nothing to be done" in run_snakemake("-n", *args).stdout
+        restore(kept, kept_text)
+        # a physics knob changed plans the stages it reaches, not the deposit before them
+        changed = tmp_path / "friction.yaml"
+        changed.write_text((ROOT / "config" / "smoke.yaml").read_text() + "physics:\n  friction: 0.4\n")
+        friction = run_snakemake("-n", target, "--configfile", changed, "--config", f"study={study}")
+        assert planned_rules(friction.stdout) == ["compress"], friction.stdout
+        # the physics version touched but not changed plans nothing (snakemake compares
+        # a small input's checksum with the one it recorded) ...
+        os.utime(physics_version)
+        assert "Nothing to be done" in run_snakemake("-n", *args).stdout
+        # ... and changed, every stage that runs the program
+        version = int(kept_text[physics_version].split("\n")[-2])
+        physics_version.write_text(kept_text[physics_version].replace(f"\n{version}\n", f"\n{version + 1}\n"))
+        assert planned_rules(run_snakemake("-n", *args).stdout) == ["compress", "deposit"]
+    finally:
+        restore(kept, kept_text)
+        shutil.rmtree(ROOT / "results" / study, ignore_errors=True)

@@ -26,6 +26,12 @@ RESULTS = f"results/{STUDY}"
 LOGS = f"{RESULTS}/logs"
 BENCHMARKS = f"{RESULTS}/benchmarks"
 POLYSHEAR = "build/polyshear"
+# what a rule that runs the program takes as input: the program, built when missing,
+# its timestamp ignored (ancient), so that a rebuild reruns nothing (build.smk); and
+# PHYSICS_VERSION, which by policy changes with any change that moves a result, and
+# whose change (its text, not its timestamp) reruns every stage that runs the program
+PHYSICS_VERSION = "PHYSICS_VERSION"
+PROGRAM_INPUTS = dict(program=ancient(POLYSHEAR), physics_version=PHYSICS_VERSION)
 SHAPES = config["shapes"]
 # the samples of the study, in paper order: S1 polyhedra, S2 spheres (each enabled
 # unless samples.<S>.enabled is false)

@@ -8,7 +8,7 @@ EXTREMES = config["extremes"]
 
 rule extremes_table:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
     output:
         csv=f"{RESULTS}/tradeoff/extremes.csv",
         markdown=f"{RESULTS}/tradeoff/extremes.md",

@@ -3,7 +3,7 @@
 
 rule deposit:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shapes=deposit_shapes,
     output:
         f"{RESULTS}/{{sample}}/deposit.h5",
@@ -22,7 +22,7 @@ rule deposit:
 
 rule compress:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         packing=f"{RESULTS}/{{sample}}/deposit.h5",
     output:
         f"{RESULTS}/{{sample}}/compress.h5",
@@ -41,7 +41,7 @@ rule compress:
 
 rule shear:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         packing=f"{RESULTS}/{{sample}}/compress.h5",
     output:
         f"{RESULTS}/{{sample}}/shear.h5",
@@ -67,7 +67,7 @@ rule protocol_all:
 
 rule series_table:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         f"{RESULTS}/tables/{{sample}}_series.csv",
@@ -84,7 +84,7 @@ rule series_table:
 
 rule analyze:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         snapshots=f"{RESULTS}/tables/{{sample}}_snapshots.csv",

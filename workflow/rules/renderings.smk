@@ -67,7 +67,7 @@ rule class_force_map_figure:
 # the world vertices of every particle at the last snapshot, for figure 1
 rule vertices_table:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         f"{RESULTS}/tables/{{sample}}_vertices.csv",
@@ -106,7 +106,7 @@ rule contact_types_figure:
 # each with its .pvd time index (polyshear export-vtk, docs/file-formats.md)
 rule paraview_export:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         directory(f"{RESULTS}/{{sample}}/paraview"),

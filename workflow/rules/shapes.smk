@@ -2,7 +2,7 @@
 
 rule shapes:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         meshes=SHAPES["import"],
     output:
         library=f"{RESULTS}/shapes.h5",

@@ -35,7 +35,7 @@ use rule deposit as tradeoff_deposit with:
 # run's cost is measured on the same footing
 use rule compress as tradeoff_compress with:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         packing=lambda wildcards: (
             f"{TRADEOFF_DIR}/runs/{wildcards.sample}/deposit-N{TRADEOFF.particles(wildcards.sample, wildcards.run)}"
             f"-seed{wildcards.seed}.h5"
@@ -53,7 +53,7 @@ use rule compress as tradeoff_compress with:
 
 use rule shear as tradeoff_shear with:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         packing=f"{TRADEOFF_RUN}/compress.h5",
     output:
         f"{TRADEOFF_RUN}/shear.h5",
@@ -70,7 +70,7 @@ use rule shear as tradeoff_shear with:
 
 use rule series_table as tradeoff_series with:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{TRADEOFF_RUN}/shear.h5",
     output:
         f"{TRADEOFF_RUN}/series.csv",
@@ -82,7 +82,7 @@ use rule series_table as tradeoff_series with:
 
 use rule analyze as tradeoff_analyze with:
     input:
-        program=POLYSHEAR,
+        **PROGRAM_INPUTS,
         shear=f"{TRADEOFF_RUN}/shear.h5",
     output:
         snapshots=f"{TRADEOFF_RUN}/snapshots.csv",
