@@ -112,3 +112,39 @@ def test_deposit_refuses_bad_settings(tmp_path, flags, message):
     result = subprocess.run([PROGRAM, "deposit", "-o", tmp_path / "d.h5", *flags], capture_output=True, text=True)
     assert result.returncode != 0 and message in result.stderr
     assert not (tmp_path / "d.h5").exists()
+
+
+def inspected(*args):
+    result = subprocess.run([PROGRAM, "inspect", *map(str, args)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout) if "--json" in args else result.stdout
+
+
+def test_inspect_says_what_each_file_holds(compressed):
+    deposit = inspected("--json", compressed / "deposit.h5")
+    assert deposit["kind"] == "packing" and deposit["stage"]["name"] == "deposit"
+    assert deposit["particles"] == deposit["spheres"] == 80 and deposit["provenance"]["seed"] == 4
+    compress = inspected("--json", compressed / "compress.h5")
+    with h5py.File(compressed / "compress.h5") as handle:
+        report = json.loads(text(handle["stage"].attrs["report"]))
+        physics_version = text(handle["provenance"].attrs["physics_version"])
+    assert compress["stage"]["report"] == report and compress["provenance"]["physics_version"] == physics_version
+    assert compress["solid_fraction"] == pytest.approx(report["solid_fraction"])
+    assert compress["H_over_L"] == pytest.approx(report["H_over_L"])
+    lines = inspected(compressed / "compress.h5")
+    assert "kind: packing" in lines and f"  z: {report['z']:.6g}" in lines
+
+    output = compressed / "inspected.h5"
+    checkpoint = compressed / "inspected.h5.checkpoint"
+    kill_after_first_checkpoint(shear_command(compressed, output, 0.1), checkpoint)
+    halfway = inspected("--json", checkpoint)
+    assert halfway["kind"] == "shear" and halfway["checkpoint"]["resumes_shear_at_step"] > 0
+    resume(shear_command(compressed, output, 0.1), output, checkpoint)
+    shear = inspected("--json", output)
+    with h5py.File(output) as handle:
+        rows = len(handle["series/time"])
+        reached = handle["series/vertical_strain"][-1]
+    assert "checkpoint" not in shear and shear["settings"]["max_strain"] == 0.03
+    assert shear["series"]["rows"] == rows and shear["series"]["last"]["vertical_strain"] == reached >= 0.03
+    assert [snapshot["target_strain"] for snapshot in shear["snapshots"]] == [0.02]
+    assert shear["snapshots"][0]["contact_points"] > 0
