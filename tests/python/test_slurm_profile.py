@@ -72,9 +72,8 @@ def test_heavy_rules_ask_for_more_than_the_defaults():
         assert int(resources[rule]["runtime"]) > int(resources["*"]["runtime"]), rule
 
 
-def test_the_build_asks_for_a_bounded_number_of_threads():
+def test_the_stages_ask_for_the_configs_threads():
     threads = {rule: count for rule, count, _ in dry_run_jobs("--configfile", "config/paper.yaml")}
-    assert threads["build"] == 4
     paper = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
     assert threads["compress"] == threads["shear"] == paper["threads"]
 

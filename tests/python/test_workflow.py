@@ -1,4 +1,4 @@
-"""The workflow the Snakemake way: partial targets, dry runs, and the build rule."""
+"""The workflow the Snakemake way: partial targets, dry runs, and what a change reruns."""
 import os
 import shutil
 
@@ -86,6 +86,10 @@ def test_reruns_follow_what_changed_in_meaning(tmp_path):
         version = int(kept_text[physics_version].split("\n")[-2])
         physics_version.write_text(kept_text[physics_version].replace(f"\n{version}\n", f"\n{version + 1}\n"))
         assert planned_rules(run_snakemake("-n", *args).stdout) == ["compress", "deposit"]
+        restore(kept, kept_text)
+        # and forcing plans what it forces
+        assert planned_rules(run_snakemake("-n", *args, "--forceall").stdout) == ["compress", "deposit"]
+        assert planned_rules(run_snakemake("-n", *args, "--forcerun", "compress").stdout) == ["compress"]
     finally:
         restore(kept, kept_text)
         shutil.rmtree(ROOT / "results" / study, ignore_errors=True)

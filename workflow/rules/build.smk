@@ -1,35 +1,19 @@
 # The program is built by the workflow itself, so a fresh clone needs only `snakemake`.
 #
-# The rule runs only when the program is missing. When it exists, onstart brings it up
-# to date (an incremental build, a no-op when nothing changed) after the plan is made
-# and before any job runs. The stages take the program as an ancient input, so a
-# rebuild never reruns them; PHYSICS_VERSION does (common.smk). The build stays out of
-# the plan on purpose: in Snakemake 7 a job downstream of a planned job through an
-# ancient input is never checked for its own reasons (a changed knob, a changed
-# PHYSICS_VERSION), so a planned build would hide them.
-
-BUILD_COMMAND = (
-    "cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release"
-    " && cmake --build build --target polyshear -j {threads}"
-)
-
-
-rule build:
-    output:
-        POLYSHEAR,
-    log:
-        f"{LOGS}/build.log",
-    benchmark:
-        f"{BENCHMARKS}/build.tsv"
-    threads: workflow.cores
-    conda:
-        "../envs/polyshear.yaml"
-    shell:
-        f"({BUILD_COMMAND} && touch {{output}}) > {{log}} 2>&1"
+# It is built (or brought up to date: an incremental build, a no-op when nothing
+# changed) by onstart, after the plan is made and before any job runs, into
+# build/polyshear; its log is results/<study>/logs/build.log. It is not a rule on
+# purpose: the stages must not rerun when the program is rebuilt (PHYSICS_VERSION
+# reruns them, common.smk), and in Snakemake 7 a planned job hides the reasons of
+# every job below it that takes its output as an ancient input (a changed knob,
+# --forceall), so a build rule would either rerun the study or hide its changes.
 
 
 onstart:
-    if os.path.exists(POLYSHEAR):
-        os.makedirs(LOGS, exist_ok=True)
-        print(f"bringing {POLYSHEAR} up to date (log: {LOGS}/build-update.log)")
-        shell(f"({BUILD_COMMAND.format(threads=workflow.cores)}) > {LOGS}/build-update.log 2>&1")
+    os.makedirs(LOGS, exist_ok=True)
+    print(f"building {POLYSHEAR} (log: {LOGS}/build.log)")
+    shell(
+        "(cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release"
+        f" && cmake --build build --target polyshear -j {min(workflow.cores, os.cpu_count())}) > {LOGS}/build.log 2>&1"
+        f" || (echo 'the build failed: see {LOGS}/build.log' >&2; exit 1)"
+    )

@@ -23,7 +23,7 @@ rule extremes_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} extremes --steps-scale {params.steps_scale} --threads {threads}"
+        "{POLYSHEAR} extremes --steps-scale {params.steps_scale} --threads {threads}"
         " --sweep-method {params.sweep_method}"
         " -o {output.csv} --markdown {output.markdown} > {log} 2>&1"
 

@@ -17,7 +17,7 @@ rule deposit:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} deposit {params.flags} -o {output} > {log} 2>&1"
+        "{POLYSHEAR} deposit {params.flags} -o {output} > {log} 2>&1"
 
 
 rule compress:
@@ -36,7 +36,7 @@ rule compress:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} compress -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        "{POLYSHEAR} compress -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
 
 
 rule shear:
@@ -55,7 +55,7 @@ rule shear:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} shear -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        "{POLYSHEAR} shear -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
 
 
 rule protocol_all:
@@ -79,7 +79,7 @@ rule series_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} export {input.shear} --series {output} > {log} 2>&1"
+        "{POLYSHEAR} export {input.shear} --series {output} > {log} 2>&1"
 
 
 rule analyze:
@@ -99,5 +99,5 @@ rule analyze:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} analyze {input.shear} --snapshots {output.snapshots}"
+        "{POLYSHEAR} analyze {input.shear} --snapshots {output.snapshots}"
         " --angular {output.angular} --pdf {output.pdf} --connectivity {output.connectivity} > {log} 2>&1"

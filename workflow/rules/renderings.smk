@@ -79,7 +79,7 @@ rule vertices_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} export {input.shear} --snapshot -1 --vertices {output} > {log} 2>&1"
+        "{POLYSHEAR} export {input.shear} --snapshot -1 --vertices {output} > {log} 2>&1"
 
 
 rule contact_types_figure:
@@ -118,7 +118,7 @@ rule paraview_export:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} export-vtk {input.shear} --out {output} > {log} 2>&1"
+        "{POLYSHEAR} export-vtk {input.shear} --out {output} > {log} 2>&1"
 
 
 rule renderings_all:

@@ -17,7 +17,7 @@ rule shapes:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{input.program} shapes {params.source}"
+        "{POLYSHEAR} shapes {params.source}"
         " -o {output.library} --stats {output.stats}"
         " > {log} 2>&1"
 

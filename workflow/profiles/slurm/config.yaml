@@ -16,8 +16,9 @@ cluster: >-
 cluster-status: status.py
 cluster-cancel: scancel
 jobs: 50
-# the build rule asks for workflow.cores, which must be defined; it caps the cores
-# of all running jobs together
+# caps the cores of all running jobs together; the program is built before any
+# submission on the submitting machine (onstart, workflow/rules/build.smk), with at
+# most its own cores
 cores: 256
 latency-wait: 60
 # a killed shear resumes from its checkpoint (results/<study>/<sample>/shear.h5.checkpoint,
@@ -31,12 +32,7 @@ printshellcmds: true
 default-resources:
   - mem_mb=1000
   - runtime=30
-set-threads:
-  # the rule asks for all of workflow.cores, unbounded on a cluster
-  - build=4
 set-resources:
-  - build:mem_mb=4000
-  - build:runtime=60
   - deposit:mem_mb=2000
   - deposit:runtime=120
   - compress:mem_mb=4000
