@@ -222,10 +222,10 @@ void add_analyze_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--connectivity", options->connectivity_csv,
                       "P(c), the fraction of non-rattlers with c force-bearing contacts, per snapshot (CSV)");
   command->add_option("--angular-bins", options->angular_bins, "equal-solid-angle bins in cos(theta)")
-      ->check(CLI::Range(2, 10000))
+      ->check(in_range(2, 10000))
       ->capture_default_str();
   command->add_option("--pdf-bins", options->pdf_bins, "bins of the force pdfs; 0: contacts / 25, within 8..40")
-      ->check(CLI::Range(0, 10000))
+      ->check(in_range(0, 10000))
       ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_analyze(*options, invocation); });

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "apps/cli_checks.hpp"
+
 namespace polyshear::apps {
 
 // What every command needs from the process: its command line, for provenance.

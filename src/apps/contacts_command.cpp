@@ -89,7 +89,7 @@ void add_contacts_command(CLI::App& app, const Invocation& invocation) {
       ->capture_default_str();
   command->add_option("--snapshot", options->snapshot,
                       "shear files: snapshot K, -1 the last; -2: the final state")
-      ->check(CLI::Range(-2, INT_MAX))
+      ->check(in_range(-2, INT_MAX))
       ->capture_default_str();
   command->add_option("--face-points", options->polyhedra.face_points,
                       "points of a face-face contact: 1 (centroid), 3 (largest triangle, the paper's), 4, 0 (the "
@@ -99,7 +99,7 @@ void add_contacts_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--feature-tolerance", options->polyhedra.feature_tolerance,
                       "a vertex within this fraction of the hull's size of its support plane belongs to the contact "
                       "feature (when faces count as parallel, an edge as lying on a face)")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(in_range(0.0, 0.5))
       ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_contacts(*options, invocation); });

@@ -142,10 +142,10 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--output,-o", options->output, "table (CSV)")->required();
   command->add_option("--markdown", options->markdown, "the same table as Markdown");
   command->add_option("--steps-scale", options->steps_scale, "factor on every scene's step count")
-      ->check(CLI::Range(1e-4, 100.0))
+      ->check(in_range(1e-4, 100.0))
       ->capture_default_str();
   command->add_option("--only", options->only, "run only these scenes (names of the scene column)");
-  command->add_option("--threads,-j", options->threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  command->add_option("--threads,-j", options->threads, "threads")->check(in_range(1, 256))->capture_default_str();
   command->add_option("--sweep-method", options->sweep_method, "how the NLGS combines its sweeps (as in shear)")
       ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
       ->capture_default_str();

@@ -82,7 +82,7 @@ void add_fclib_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->add_option("--max-sweeps", options->max_sweeps, "sweep cap")
-      ->check(CLI::Range(1, 100000000))
+      ->check(in_range(1, 100000000))
       ->capture_default_str();
   const std::map<std::string, SweepMethod> methods{{"gs", SweepMethod::gauss_seidel}, {"nncg", SweepMethod::nncg}};
   command

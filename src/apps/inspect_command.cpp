@@ -186,7 +186,7 @@ void add_inspect_command(CLI::App& app) {
       "print what a polyshear file is and holds: its kind and provenance; for a packing its stage, report, particles, "
       "box and solid fraction; for a shear its series (rows, strain reached, last q/p and z), snapshots and "
       "checkpoint state; for a shape library its shape counts");
-  command->add_option("file", *path, "a polyshear HDF5 file")->required()->check(CLI::ExistingFile);
+  command->add_option("file", *path, "a polyshear HDF5 file")->required();
   command->add_flag("--json", *as_json, "print one JSON object (for scripts) instead of lines");
   command->callback([path, as_json] {
     const Json description = describe(*path);

@@ -219,7 +219,7 @@ void add_export_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--snapshot", options->snapshot,
                       "snapshot index K of a shear file; -1: the last (the final state for particles when the file "
                       "holds none)")
-      ->check(CLI::Range(-1, INT_MAX))
+      ->check(in_range(-1, INT_MAX))
       ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_export(*options, invocation); });

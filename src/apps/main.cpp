@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "io/provenance.hpp"
 #include "polyshear/version.hpp"
@@ -36,6 +37,11 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& error) {
+    const std::string hint = polyshear::apps::unknown_flag_hint(app);
+    if (hint.empty()) return app.exit(error);
+    std::fprintf(stderr, "polyshear: error: %s(`--help` lists every flag)\n", hint.c_str());
+    return error.get_exit_code();
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
   } catch (const std::exception& error) {

@@ -67,7 +67,8 @@ struct CompressOptions {
   std::string output;
   CompressionParams params;
   SteppingFlags stepping;
-  double checkpoint_every = 300;  // s of wall time
+  CheckpointFlags checkpoint;
+  double max_wall_time = 0;  // s of wall time for this invocation; 0: no cap
   std::string config = "{}";
 };
 
@@ -94,11 +95,11 @@ CompressionRun start_or_resume(const CompressOptions& options, const Compression
   const auto checkpoint = checkpoint_path(options.output);
   if (std::filesystem::exists(checkpoint)) {
     auto file = read_compress_checkpoint(checkpoint);
-    if (file.checkpoint.settings != settings)
-      throw std::runtime_error(checkpoint.string() + " was made with other settings; delete it to start afresh");
-    spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), file.checkpoint.memory.time,
-                 file.checkpoint.memory.steps);
-    return {std::move(file.packing), std::move(file.checkpoint.state), std::move(file.checkpoint.memory)};
+    if (resumes_from(checkpoint, file.checkpoint.settings, settings, options.checkpoint)) {
+      spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), file.checkpoint.memory.time,
+                   file.checkpoint.memory.steps);
+      return {std::move(file.packing), std::move(file.checkpoint.state), std::move(file.checkpoint.memory)};
+    }
   }
   CompressionRun run{read_packing(options.input), {}, std::nullopt};
   start_compression(run.packing, params);
@@ -150,10 +151,18 @@ void run_compress(const CompressOptions& options, const Invocation& invocation) 
                                            "mismatch {:.2f}%): raise --max-time or relax the criterion",
                                            params.max_time, state.kinetic, 100 * state.stress_mismatch));
     const auto now = std::chrono::steady_clock::now();
-    if (!state.in_equilibrium && std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint_every) {
+    const bool out_of_time = options.max_wall_time > 0 && progress.elapsed() >= options.max_wall_time;
+    if (!state.in_equilibrium &&
+        (out_of_time || std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint.every)) {
       write_compress_checkpoint(checkpoint_path(options.output), packing, {settings, stepper.memory(), state}, provenance);
       last_checkpoint = now;
     }
+    if (!state.in_equilibrium && out_of_time)
+      throw std::runtime_error(fmt::format(
+          "stopped after {:.0f} s of wall time (--max-wall-time) at t = {:.4g} s simulated, not yet in equilibrium "
+          "(kinetic {:.2e}, stress mismatch {:.2f}%); {} holds the state: rerun the same command to go on",
+          progress.elapsed(), state.time, state.kinetic, 100 * state.stress_mismatch,
+          checkpoint_path(options.output).string()));
   }
   progress.finish();
   auto report = compression_report(packing, stepper, state);
@@ -172,16 +181,16 @@ void add_deposit_command(CLI::App& app, const Invocation& invocation) {
       "place a loose, non-overlapping random packing of spheres, or with --shapes of polyhedra drawn from a shape "
       "library, in a box of six walls (random sequential addition, largest first)");
   auto& p = options->params;
-  command->add_option("--particles,-n", p.particles, "number of particles")->check(CLI::Range(1, 100000000))->capture_default_str();
+  command->add_option("--particles,-n", p.particles, "number of particles")->check(in_range(1, 100000000))->capture_default_str();
   command->add_option("--diameters", options->diameters, "diameters of the size classes (m)")->capture_default_str();
   command->add_option("--fractions", options->fractions, "number fraction of each class (sum 1)")->capture_default_str();
   command->add_option("--density", p.density, "particle density (kg/m^3)")->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--initial-solid-fraction", p.initial_solid_fraction, "solid fraction of the deposit")
-      ->check(CLI::Range(0.01, 0.5))
+      ->check(in_range(0.01, 0.5))
       ->capture_default_str();
   command->add_option("--target-solid-fraction", p.target_solid_fraction,
                       "solid fraction expected after compression (sizes the box)")
-      ->check(CLI::Range(0.3, 0.74))
+      ->check(in_range(0.3, 0.74))
       ->capture_default_str();
   command->add_option("--aspect-ratio", p.aspect_ratio, "H/L after compression")->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--wall-mass-factor", p.wall_mass_factor,
@@ -220,15 +229,20 @@ void add_compress_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--quiet-time", p.quiet_time, "equilibrium: the criterion holds for this long (s)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  command->add_option("--max-time", p.max_time, "give up after this much simulated time (s)")
+  command->add_option("--max-time", p.max_time,
+                      "give up after this much simulated time (s; not wall time: 60 s simulated can take days for "
+                      "thousands of polyhedra, see --max-wall-time)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--max-wall-time", options->max_wall_time,
+                      "stop after this many seconds of wall time, with a checkpoint that the same command resumes "
+                      "from (0: no cap)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command->add_option("--check-every", p.check_every, "steps between evaluations of the criterion")
-      ->check(CLI::Range(1, 1000000))
+      ->check(in_range(1, 1000000))
       ->capture_default_str();
-  command->add_option("--checkpoint-every", options->checkpoint_every, "seconds of wall time between checkpoints")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_checkpoint_flags(*command, options->checkpoint);
   add_stepping_flags(*command, options->stepping);
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_compress(*options, invocation); });

@@ -84,7 +84,7 @@ void add_shapes_command(CLI::App& app, const Invocation& invocation) {
   auto options = std::make_shared<ShapesOptions>();
   auto* command = app.add_subcommand("shapes", "generate (or import) the library of convex polyhedra, each at size d = 1");
   auto* count = command->add_option("--count,-n", options->count, "number of shapes to generate")
-                    ->check(CLI::Range(1, 1000000))
+                    ->check(in_range(1, 1000000))
                     ->capture_default_str();
   command->add_option("--seed", options->seed, "random seed (same seed, same library)")->capture_default_str();
   command->add_option("--output,-o", options->output, "shape library file (HDF5)")->required();
@@ -94,10 +94,10 @@ void add_shapes_command(CLI::App& app, const Invocation& invocation) {
       ->excludes(count);
   auto& p = options->generator;
   command->add_option("--min-vertices", p.min_vertices, "fewest vertices of a shape")
-      ->check(CLI::Range(4, 1000))
+      ->check(in_range(4, 1000))
       ->capture_default_str();
   command->add_option("--max-vertices", p.max_vertices, "most vertices of a shape")
-      ->check(CLI::Range(4, 1000))
+      ->check(in_range(4, 1000))
       ->capture_default_str();
   command->add_option("--mean-vertices", p.mean_vertices, "target mean vertex count of the library")
       ->capture_default_str();
@@ -109,7 +109,7 @@ void add_shapes_command(CLI::App& app, const Invocation& invocation) {
              },
              "MIN MAX of the ellipsoid's b/a")
       ->expected(2)
-      ->check(CLI::Range(0.05, 1.0));
+      ->check(in_range(0.05, 1.0));
   command->add_option_function<std::vector<double>>(
              "--flatness",
              [&p](const std::vector<double>& range) {
@@ -118,12 +118,12 @@ void add_shapes_command(CLI::App& app, const Invocation& invocation) {
              },
              "MIN MAX of the ellipsoid's c/b")
       ->expected(2)
-      ->check(CLI::Range(0.05, 1.0));
+      ->check(in_range(0.05, 1.0));
   command->add_option("--jitter", p.radial_jitter, "relative radial noise of the hull points")
-      ->check(CLI::Range(0.0, 0.3))
+      ->check(in_range(0.0, 0.3))
       ->capture_default_str();
   command->add_option("--min-face-angle", p.min_face_angle_deg, "sliver rule: smallest triangle angle (degrees)")
-      ->check(CLI::Range(0.0, 30.0))
+      ->check(in_range(0.0, 30.0))
       ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_shapes(*options, invocation); });

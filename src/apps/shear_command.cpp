@@ -23,7 +23,8 @@ struct ShearOptions {
   SteppingFlags stepping;
   std::vector<double> snapshots{0.3};
   int series_every = 10;
-  double checkpoint_every = 300;  // s of wall time
+  CheckpointFlags checkpoint;
+  bool allow_uncompressed = false;
   std::string config = "{}";
 };
 
@@ -48,27 +49,39 @@ struct ShearRun {
 ShearRun start_or_resume(const ShearOptions& options, const std::string& settings) {
   ShearRun run;
   const auto checkpoint = checkpoint_path(options.output);
-  if (std::filesystem::exists(checkpoint)) {
-    auto file = read_shear(checkpoint);
-    if (!file.checkpoint) throw std::runtime_error(checkpoint.string() + ": not a checkpoint");
-    if (file.record.settings != settings)
-      throw std::runtime_error(checkpoint.string() + " was made with other settings; delete it to start afresh");
-    run.packing = std::move(file.final_state);
-    run.record = std::move(file.record);
-    run.next_snapshot = file.checkpoint->next_snapshot;
-    run.memory = file.checkpoint->memory;
+  auto file = std::filesystem::exists(checkpoint) ? std::optional(read_shear(checkpoint)) : std::nullopt;
+  if (file && !file->checkpoint) throw std::runtime_error(checkpoint.string() + ": not a checkpoint");
+  if (file && resumes_from(checkpoint, file->record.settings, settings, options.checkpoint)) {
+    run.packing = std::move(file->final_state);
+    run.record = std::move(file->record);
+    run.next_snapshot = file->checkpoint->next_snapshot;
+    run.memory = file->checkpoint->memory;
     spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), run.memory->time, run.memory->steps);
     return run;
   }
-  run.packing = read_packing(options.input);
+  PackingStage stage;
+  run.packing = read_packing(options.input, &stage);
+  if (stage.name != "compress" && !options.allow_uncompressed)
+    throw std::invalid_argument(options.input + " is a packing after its '" + stage.name +
+                                "' stage, not a compressed one: shear the output of `polyshear compress`, or pass "
+                                "--allow-uncompressed to shear it as it is");
   start_shear(run.packing, options.params);
   run.record.settings = settings;
   run.record.reference = shear_reference(run.packing);
   return run;
 }
 
+// snapshots the run would never reach are refused before it starts
+void check_snapshots(const ShearOptions& options) {
+  for (double target : options.snapshots)
+    if (target > options.params.max_strain)
+      throw std::invalid_argument(fmt::format("--snapshots {:g} lies beyond --max-strain {:g}: the run would end "
+                                              "without it; raise --max-strain or drop that snapshot",
+                                              target, options.params.max_strain));
+}
+
 void run_shear(const ShearOptions& options, const Invocation& invocation) {
-  if (options.series_every < 1) throw std::invalid_argument("--series-every must be >= 1");
+  check_snapshots(options);
   ShearParams params = options.params;
   params.laws = options.stepping.laws;
   const StepOptions step_options = resolved_step_options(options.stepping);
@@ -109,7 +122,7 @@ void run_shear(const ShearOptions& options, const Invocation& invocation) {
                       strain / params.max_strain);
     }
     const auto now = std::chrono::steady_clock::now();
-    if (!last && std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint_every) {
+    if (!last && std::chrono::duration<double>(now - last_checkpoint).count() >= options.checkpoint.every) {
       ShearCheckpoint checkpoint{stepper.memory(), run.next_snapshot};
       write_shear(checkpoint_path(options.output), run.record, run.packing, provenance, &checkpoint);
       last_checkpoint = now;
@@ -135,16 +148,16 @@ void add_shear_command(CLI::App& app, const Invocation& invocation) {
   auto& p = options->params;
   command->add_option("--confining", p.confining, "lateral stress sigma2 = sigma3 (Pa)")->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--velocity", p.velocity, "downward speed of the top wall (m/s)")->check(CLI::PositiveNumber)->capture_default_str();
-  command->add_option("--max-strain", p.max_strain, "stop at this vertical strain dH/H0")->check(CLI::Range(1e-6, 0.9))->capture_default_str();
+  command->add_option("--max-strain", p.max_strain, "stop at this vertical strain dH/H0")->check(in_range(1e-6, 0.9))->capture_default_str();
   command->add_option("--snapshots", options->snapshots, "vertical strains dH/H0 at which to store every contact")
-      ->check(CLI::Range(0.0, 0.9))
+      ->check(in_range(0.0, 0.9))
       ->capture_default_str();
   command->add_option("--series-every", options->series_every, "steps between two rows of the time series")
-      ->check(CLI::Range(1, 100000000))
+      ->check(in_range(1, 100000000))
       ->capture_default_str();
-  command->add_option("--checkpoint-every", options->checkpoint_every, "seconds of wall time between checkpoints")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_checkpoint_flags(*command, options->checkpoint);
+  command->add_flag("--allow-uncompressed", options->allow_uncompressed,
+                    "shear a packing that is not the output of `polyshear compress` (a deposit, an import), as it is");
   add_stepping_flags(*command, options->stepping);
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_shear(*options, invocation); });

@@ -1,22 +1,25 @@
 #include "apps/step_options.hpp"
 
 #include <omp.h>
+#include <spdlog/spdlog.h>
 
 #include <stdexcept>
 #include <string>
 
+#include "apps/cli_checks.hpp"
+
 namespace polyshear::apps {
 
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
-  command.add_option("--dt", flags.step.time_step, "time step (s)")->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  command.add_option("--dt", flags.step.time_step, "time step (s)")->check(in_range(1e-9, 1.0))->capture_default_str();
   command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
-      ->check(CLI::Range(0.5, 1.0))
+      ->check(in_range(0.5, 1.0))
       ->capture_default_str();
   command.add_option("--tolerance", flags.step.nlgs.tolerance, "NLGS tolerance (quadratic-mean sweep test)")
-      ->check(CLI::Range(1e-14, 1.0))
+      ->check(in_range(1e-14, 1.0))
       ->capture_default_str();
   command.add_option("--max-sweeps", flags.step.nlgs.max_sweeps, "NLGS sweep cap per step")
-      ->check(CLI::Range(1, 100000000))
+      ->check(in_range(1, 100000000))
       ->capture_default_str();
   command.add_option("--sweep-method", flags.sweep_method,
                    "gauss_seidel: plain sweeps (LMGC90's NLGS); nncg: the same sweeps combined by nonsmooth nonlinear "
@@ -25,13 +28,13 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
       ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
       ->capture_default_str();
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(in_range(0.0, 1e6))
       ->capture_default_str();
   command.add_option("--wall-friction", flags.laws.wall_friction, "particle-wall friction coefficient")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(in_range(0.0, 1e6))
       ->capture_default_str();
   command.add_option("--restitution", flags.laws.restitution, "normal restitution of every contact")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(in_range(0.0, 1.0))
       ->capture_default_str();
   command.add_option("--gravity", flags.gravity, "gravity (m/s^2): a magnitude (along -z) or gx gy gz [default: 0]")
       ->expected(1, 3);
@@ -53,9 +56,9 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--feature-tolerance", flags.step.polyhedra.feature_tolerance,
                      "polyhedra: a vertex within this fraction of the hull's size of its support plane belongs to "
                      "the contact feature (when two faces count as parallel, an edge as lying on a face)")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(in_range(0.0, 0.5))
       ->capture_default_str();
-  command.add_option("--threads,-j", flags.threads, "threads")->check(CLI::Range(1, 256))->capture_default_str();
+  command.add_option("--threads,-j", flags.threads, "threads")->check(in_range(1, 256))->capture_default_str();
   command.add_option("--progress-every", flags.progress_interval, "seconds of wall time between progress lines")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -90,6 +93,46 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"face_points", step.polyhedra.face_points},
           {"feature_tolerance", step.polyhedra.feature_tolerance},
           {"wall_speed_limit", step.wall_speed_limit}};
+}
+
+void add_checkpoint_flags(CLI::App& command, CheckpointFlags& flags) {
+  command.add_option("--checkpoint-every", flags.every, "seconds of wall time between checkpoints")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command.add_flag("--discard-stale-checkpoint", flags.discard_stale,
+                   "a checkpoint made with other settings is deleted (the log names the settings that differ) and "
+                   "the run starts afresh; without this flag such a checkpoint stops the run");
+}
+
+std::string settings_difference(const std::string& stored, const std::string& asked) {
+  const auto before = nlohmann::ordered_json::parse(stored, nullptr, false);
+  const auto after = nlohmann::ordered_json::parse(asked, nullptr, false);
+  if (before.is_discarded() || !before.is_object()) return "the checkpoint's settings are unreadable";
+  const auto value_of = [](const nlohmann::ordered_json& settings, const std::string& key) {
+    return settings.contains(key) ? settings[key].dump() : std::string("(absent)");
+  };
+  std::string difference;
+  const auto note = [&](const std::string& key) {
+    const std::string old_value = value_of(before, key), new_value = value_of(after, key);
+    if (old_value == new_value) return;
+    difference += (difference.empty() ? "" : ", ") + key + ": " + old_value + " -> " + new_value;
+  };
+  for (const auto& [key, value] : before.items()) note(key);
+  for (const auto& [key, value] : after.items())
+    if (!before.contains(key)) note(key);
+  return difference;
+}
+
+bool resumes_from(const std::filesystem::path& checkpoint, const std::string& stored, const std::string& asked,
+                  const CheckpointFlags& flags) {
+  if (stored == asked) return true;
+  const std::string difference = settings_difference(stored, asked);
+  if (!flags.discard_stale)
+    throw std::runtime_error(checkpoint.string() + " was made with other settings (" + difference +
+                             "); delete it to start afresh, or pass --discard-stale-checkpoint");
+  spdlog::warn("deleting {}: it was made with other settings ({}); starting afresh", checkpoint.string(), difference);
+  std::filesystem::remove(checkpoint);
+  return false;
 }
 
 }  // namespace polyshear::apps

@@ -32,4 +32,21 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
 // Where a long run OUTPUT keeps the checkpoint it resumes from.
 inline std::filesystem::path checkpoint_path(const std::string& output) { return output + ".checkpoint"; }
 
+// The checkpoint flags of a long run (compress, shear).
+struct CheckpointFlags {
+  double every = 300;          // s of wall time between checkpoints
+  bool discard_stale = false;  // a checkpoint of other settings is deleted, not refused
+};
+void add_checkpoint_flags(CLI::App& command, CheckpointFlags& flags);
+
+// Each setting that differs between two settings JSON texts, "name: stored -> asked".
+std::string settings_difference(const std::string& stored, const std::string& asked);
+
+// Whether a run asked with `asked` settings resumes from the checkpoint it found, made
+// with `stored` ones: yes when they agree; otherwise the run is refused with the list
+// of settings that differ or, with discard_stale, the checkpoint is deleted (saying so,
+// with the same list) and the run starts afresh.
+bool resumes_from(const std::filesystem::path& checkpoint, const std::string& stored, const std::string& asked,
+                  const CheckpointFlags& flags);
+
 }  // namespace polyshear::apps

@@ -87,6 +87,13 @@ constexpr int attempts_per_particle = 20000;
 
 }  // namespace
 
+std::string body_name(const Packing& packing, int body) {
+  static const char* const wall_names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  for (std::size_t k = 0; k < 6; ++k)
+    if (packing.walls[k] == body) return std::string("the ") + wall_names[k] + " wall";
+  return "particle " + std::to_string(body);
+}
+
 void add_weighted_box_walls(Packing& packing, const Vec3& lo, const Vec3& hi, double factor, int material) {
   Scene& scene = packing.scene;
   double mass = 0, diameter = 0;

@@ -4,6 +4,7 @@
 // target solid fraction the box has the requested aspect ratio H/L.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scene/scene.hpp"
@@ -38,6 +39,9 @@ struct Packing {
   std::vector<int> library_shape;        // [particles] library shape of each polyhedron, -1 for spheres
   std::vector<int> hull_library_shape;   // [scene.model.hulls] library shape each hull was made from, -1 unknown
 };
+
+// A body as a message names it: "particle 12" (file order) or "the z+ wall".
+std::string body_name(const Packing& packing, int body);
 
 // Adds the six box walls of [lo, hi] to a packing whose particles are in place, each
 // weighing `factor` layers of particles over its face (factor x mean particle mass x

@@ -49,10 +49,10 @@ void check_wall_speed_limit(const Packing& packing, const StepOptions& options) 
     if (scene.loading.drive_value[w] <= cap) continue;
     char message[400];
     std::snprintf(message, sizeof message,
-                  "wall %d: the wall speed limit %.3g m/s caps the stress it can exert at dt %.3g s to m v / (dt A) "
+                  "%s: the wall speed limit %.3g m/s caps the stress it can exert at dt %.3g s to m v / (dt A) "
                   "= %.3g Pa, below its %.3g Pa; raise --wall-speed-limit to %.3g m/s, lower --dt to %.3g s or make "
                   "the walls heavier (deposit --wall-mass-factor)",
-                  wall, limit, h, cap, scene.loading.drive_value[w],
+                  body_name(packing, wall).c_str(), limit, h, cap, scene.loading.drive_value[w],
                   scene.loading.drive_value[w] * h * area / scene.model.mass[w], scene.model.mass[w] * limit /
                   (scene.loading.drive_value[w] * area));
     throw std::invalid_argument(message);

@@ -135,8 +135,8 @@ void check_finite_state(const Packing& packing, double time) {
   for (std::size_t body = 0; body < state.position.size(); ++body)
     if (!state.position[body].allFinite() || !state.velocity[body].allFinite() ||
         !state.angular_velocity[body].allFinite())
-      throw NonFiniteState("the state became non-finite (NaN or inf) at t = " + std::to_string(time) + " s, body " +
-                           std::to_string(body) + "; try a smaller --dt");
+      throw NonFiniteState("the state became non-finite (NaN or inf) at t = " + std::to_string(time) + " s, " +
+                           body_name(packing, int(body)) + "; try a smaller --dt");
 }
 
 }  // namespace polyshear

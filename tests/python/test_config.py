@@ -15,6 +15,12 @@ BAD_CONFIGS = [
     ({"study": "t", "figures": {"dpi": 10}}, "figures.dpi = 10: must be >= 50"),
     ({"study": "t", "threds": 2}, "unknown key 'threds' (did you mean 'threads'?) at the top level"),
     ({"shapes": {"count": 10}}, "'study' is a required property"),
+    # the diameters left to their default (three classes)
+    ({"study": "t", "deposit": {"fractions": [0.5, 0.5]}},
+     "deposit.fractions has 2 entries but deposit.diameters has 3"),
+    ({"study": "t", "shear": {"max_strain": 0.1}},
+     "shear.snapshots [0.2, 0.3] lie beyond shear.max_strain = 0.1"),
+    ({"study": "t", "shear": {"snapshots": [0.5]}}, "shear.snapshots [0.5] lie beyond shear.max_strain = 0.3"),
 ]
 
 

@@ -100,7 +100,53 @@ def test_a_checkpoint_of_other_settings_is_refused(compressed):
     kill_after_first_checkpoint(shear_command(compressed, output, 0.3), compressed / "other.h5.checkpoint")
     command = shear_command(compressed, output, 0.3) + ["--velocity", "0.2"]
     result = subprocess.run(command, capture_output=True, text=True)
-    assert result.returncode == 1 and "made with other settings" in result.stderr
+    assert result.returncode == 1 and "made with other settings (velocity: 0.1 -> 0.2)" in result.stderr
+    assert "--discard-stale-checkpoint" in result.stderr
+    # the workflow's way: the stale checkpoint goes, saying so, and the run starts afresh
+    result = subprocess.run(command + ["--discard-stale-checkpoint"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "deleting" in result.stderr and "(velocity: 0.1 -> 0.2)" in result.stderr
+    assert "resuming from" not in result.stderr and output.exists()
+
+
+def test_wasted_shears_are_refused_before_they_start(compressed):
+    output = compressed / "wasted.h5"
+    beyond = shear_command(compressed, output, 10) + ["--snapshots", "0.05"]
+    result = subprocess.run(beyond, capture_output=True, text=True)
+    assert result.returncode == 1 and "--snapshots 0.05 lies beyond --max-strain 0.03" in result.stderr
+    deposit = [str(PROGRAM), "shear", "-i", str(compressed / "deposit.h5"), "-o", str(output), "--max-strain", "0.001",
+               "--snapshots", "0.001"]
+    result = subprocess.run(deposit, capture_output=True, text=True)
+    assert result.returncode == 1 and "after its 'deposit' stage, not a compressed one" in result.stderr
+    assert not output.exists()
+    result = subprocess.run(deposit + ["--allow-uncompressed"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("flags,message", [
+    (["--dt", "5"], "--dt: 5 is outside the valid range [1e-09, 1]"),
+    (["--restitution", "-1"], "--restitution: -1 is outside the valid range [0, 1]"),
+    (["--frction", "0.3"], "--frction: no such flag of polyshear shear; did you mean --friction?"),
+])
+def test_command_line_errors_name_the_flag_and_its_range(compressed, flags, message):
+    result = subprocess.run(shear_command(compressed, compressed / "bad.h5", 10) + flags, capture_output=True, text=True)
+    assert result.returncode != 0 and message in result.stderr, result.stderr
+
+
+def test_a_compression_out_of_wall_time_stops_with_a_checkpoint_and_resumes(compressed):
+    output = compressed / "capped.h5"
+    # a criterion never met (zero kinetic tolerance is refused, a tiny one is not)
+    command = [str(PROGRAM), "compress", "-i", str(compressed / "deposit.h5"), "-o", str(output), "--threads", "1",
+               "--kinetic-tolerance", "1e-30", "--max-wall-time", "0.5"]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 1 and "stopped after" in result.stderr and "(--max-wall-time)" in result.stderr
+    checkpoint = compressed / "capped.h5.checkpoint"
+    assert checkpoint.exists() and not output.exists()
+    first = inspected("--json", checkpoint)["checkpoint"]["steps"]
+    again = subprocess.run(command, capture_output=True, text=True)
+    assert again.returncode == 1 and "resuming from" in again.stderr
+    # the rerun went on from where the first stopped
+    assert inspected("--json", checkpoint)["checkpoint"]["steps"] > first > 0
 
 
 @pytest.mark.parametrize("flags,message", [

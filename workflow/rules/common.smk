@@ -26,12 +26,13 @@ RESULTS = f"results/{STUDY}"
 LOGS = f"{RESULTS}/logs"
 BENCHMARKS = f"{RESULTS}/benchmarks"
 POLYSHEAR = "build/polyshear"
-# what a rule that runs the program takes as input: the program, built when missing,
-# its timestamp ignored (ancient), so that a rebuild reruns nothing (build.smk); and
-# PHYSICS_VERSION, which by policy changes with any change that moves a result, and
-# whose change (its text, not its timestamp) reruns every stage that runs the program
+# what a rule that runs the program (POLYSHEAR, built by onstart, build.smk) takes as
+# input besides its data: PHYSICS_VERSION, which by policy changes with any change that
+# moves a result, and whose change (its text, not its timestamp: Snakemake compares a
+# small input's checksum) reruns every stage that runs the program; a rebuild alone
+# reruns nothing
 PHYSICS_VERSION = "PHYSICS_VERSION"
-PROGRAM_INPUTS = dict(program=ancient(POLYSHEAR), physics_version=PHYSICS_VERSION)
+PROGRAM_INPUTS = dict(physics_version=PHYSICS_VERSION)
 SHAPES = config["shapes"]
 # the samples of the study, in paper order: S1 polyhedra, S2 spheres (each enabled
 # unless samples.<S>.enabled is false)
@@ -126,7 +127,8 @@ def compress_flags(wildcards, physics=None):
         f" --kinetic-tolerance {compress['kinetic_tolerance']}"
         f" --stress-tolerance {compress['stress_tolerance']}"
         f" --quiet-time {compress['quiet_time']} --max-time {compress['max_time']}"
-        f" --checkpoint-every {compress['checkpoint_every']}"
+        f" --max-wall-time {compress['max_wall_time']}"
+        f" --checkpoint-every {compress['checkpoint_every']} --discard-stale-checkpoint"
     )
 
 
@@ -138,4 +140,5 @@ def shear_flags(wildcards, physics=None, shear=None):
         f" --velocity {shear['velocity']} --max-strain {shear['max_strain']}"
         f" --snapshots {' '.join(map(str, shear['snapshots']))}"
         f" --series-every {shear['series_every']} --checkpoint-every {shear['checkpoint_every']}"
+        " --discard-stale-checkpoint"
     )

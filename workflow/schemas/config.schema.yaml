@@ -329,7 +329,13 @@ properties:
         exclusiveMinimum: 0
         maximum: 1.0e+6
         default: 60
-        description: give up after this much simulated time (s)
+        description: give up after this much simulated time (s; simulated, not wall time, which can be days for thousands of polyhedra; see max_wall_time)
+      max_wall_time:
+        type: number
+        minimum: 0
+        maximum: 1.0e+7
+        default: 0
+        description: stop after this many seconds of wall time, leaving a checkpoint that the rerun resumes from (0, no cap)
       checkpoint_every:
         type: number
         exclusiveMinimum: 0

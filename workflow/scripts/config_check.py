@@ -72,8 +72,17 @@ def _describe(error, schema):
     return f"{key} = {value!r}: {rule_text}{about}"
 
 
-def _cross_checks(config):
-    """Constraints between keys, which the schema cannot express."""
+def _with_default(config, schema, section, key):
+    """config[section][key], or the schema's default when the config leaves it out."""
+    value = config.get(section, {}).get(key) if isinstance(config.get(section), dict) else None
+    if value is None:
+        value = _schema_at(schema, [section, key]).get("default")
+    return value
+
+
+def _cross_checks(config, schema):
+    """Constraints between keys, which the schema cannot express (a key the config
+    leaves out counts with its schema default)."""
     problems = []
     shapes = config.get("shapes", {})
     low, high = shapes.get("min_vertices", 8), shapes.get("max_vertices", 37)
@@ -88,12 +97,19 @@ def _cross_checks(config):
             if bounds[0] > bounds[1]:
                 problems.append(f"shapes.{name} = {bounds}: [min, max] with min <= max")
     deposit = config.get("deposit", {})
-    diameters, fractions = deposit.get("diameters"), deposit.get("fractions")
+    diameters = _with_default(config, schema, "deposit", "diameters")
+    fractions = _with_default(config, schema, "deposit", "fractions")
     if isinstance(diameters, list) and isinstance(fractions, list):
         if len(diameters) != len(fractions):
             problems.append(f"deposit.fractions has {len(fractions)} entries but deposit.diameters has {len(diameters)}")
         elif all(isinstance(f, (int, float)) for f in fractions) and abs(sum(fractions) - 1) > 1e-9:
             problems.append(f"deposit.fractions = {fractions}: must sum to 1 (they sum to {sum(fractions):g})")
+    max_strain = _with_default(config, schema, "shear", "max_strain")
+    snapshots = _with_default(config, schema, "shear", "snapshots")
+    beyond = [s for s in snapshots or [] if isinstance(s, (int, float)) and s > max_strain]
+    if beyond and isinstance(max_strain, (int, float)):
+        problems.append(f"shear.snapshots {beyond} lie beyond shear.max_strain = {max_strain}: the shear would end "
+                        "without them; raise max_strain or drop them")
     low, high = deposit.get("initial_solid_fraction", 0.25), deposit.get("target_solid_fraction", 0.6)
     if isinstance(low, (int, float)) and isinstance(high, (int, float)) and low >= high:
         problems.append(f"deposit.initial_solid_fraction = {low} must be below deposit.target_solid_fraction = {high}")
@@ -147,7 +163,7 @@ def config_problems(config, schema_path):
     validator = jsonschema.Draft7Validator(schema)
     problems = [_describe(e, schema) for e in sorted(validator.iter_errors(config), key=lambda e: list(e.path))]
     if not problems:
-        problems = _cross_checks(config) + _tradeoff_checks(config.get("tradeoff", {}), schema)
+        problems = _cross_checks(config, schema) + _tradeoff_checks(config.get("tradeoff", {}), schema)
     return problems
 
 

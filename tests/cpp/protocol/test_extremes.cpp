@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <regex>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -84,7 +85,13 @@ TEST(WallSpeedLimit, CapsTheStressOfLightWallsAndIsRefused) {
   for (int wall : packing.walls)
     packing.scene.model.mass[std::size_t(wall)] =
         0.5 * setup.sigma0 * h * wall_area(packing.scene, packing.scene.state.position, wall) / limit;
-  EXPECT_THROW(check_wall_speed_limit(packing, setup.options), std::invalid_argument);
+  try {
+    check_wall_speed_limit(packing, setup.options);
+    ADD_FAILURE() << "light walls were not refused";
+  } catch (const std::invalid_argument& error) {
+    // the wall is named as the user knows it, not by its body index
+    EXPECT_TRUE(std::regex_search(error.what(), std::regex("^the [xyz][+-] wall: the wall speed limit"))) << error.what();
+  }
   MoreauJean stepper(packing.scene, setup.options);
   for (int step = 0; step < 20; ++step) stepper.step();
   for (double stress : wall_stresses(packing, stepper)) EXPECT_NEAR(stress, 0.5 * setup.sigma0, 1e-3 * setup.sigma0);
@@ -102,6 +109,7 @@ TEST(Extremes, ANonFiniteStateIsAnUnfinishedRowWithoutMeasures) {
   EXPECT_FALSE(row.finished);
   EXPECT_TRUE(row.nan);
   EXPECT_NE(row.note.find("non-finite"), std::string::npos) << row.note;
+  EXPECT_NE(row.note.find("particle 3"), std::string::npos) << row.note;
   EXPECT_TRUE(std::isnan(row.max_overlap_over_d));
   EXPECT_TRUE(std::isnan(row.energy_drift));
   EXPECT_TRUE(std::isnan(row.stress_residual));
