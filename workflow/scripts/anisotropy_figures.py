@@ -39,7 +39,7 @@ def anisotropy_figure(samples):
 def prediction_figure(samples):
     figure, axes = plt.subplots(figsize=(4.8, 3.6))
     for sample, table in samples.items():
-        line = axes.plot(table["epsq"], table["q_over_p"], marker=MARKERS.get(sample, "^"), label=f"$q/p$ {sample}")
+        line = axes.plot(table["epsq"], table["q_over_p"], marker=MARKERS.get(sample, "^"), label=f"$q/p$ {sample} (particle pairs)")
         axes.plot(table["epsq"], table["prediction"], linestyle="--", color=line[0].get_color(),
                   label=rf"$\frac{{2}}{{5}}(a+a_\ell+a_n+a_t)$ {sample}")
     axes.set_xlabel(r"$\varepsilon_q$")

@@ -513,6 +513,12 @@ def main(argv=None):
     definitions += [
         f"psi: fig06's estimator, sin psi = d eps_p/d eps_q by least squares over +-{args.window:g} in eps_q "
         "(the paper writes sin psi = eps_p/eps_q), at the peak of q/p smoothed over the same window",
+        "q/p, two stresses: the rows of q/p, phi0, psi and k use the series' q/p, from the internal stress "
+        "(1/V) sum over particles of sum over their contacts of f (x) r, wall contacts included, which in "
+        "equilibrium is the stress the walls exert: the sample's stress, as in the paper's Fig. 4; the row of q/p "
+        "over (2/5)(a + a_l + a_n + a_t) uses the snapshots' q/p over particle pairs only, (1/V) sum f (x) l, "
+        "the stress the anisotropies (also of particle pairs) predict. They differ by the walls' share, a few "
+        "percent at 2000 grains and more in small samples (README, 'Two q/p')",
         "k: least-squares slope of phi against psi over the whole test (both from fig06)",
         "anisotropies: the fabric-tensor estimates (paper appendix), columns a, a_l, a_n, a_t",
         "contact classes (S1): ratios such as f_s/f_t are of the critical-state means; the eps_q where a'_s "

@@ -17,7 +17,7 @@ from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, 
 
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
 FIGURES = {
-    "fig04": ("q_over_p", r"$q/p$"),
+    "fig04": ("q_over_p", r"$q/p$ (all contacts, walls included)"),
     "fig05": ("epsp", r"$\varepsilon_p$"),
     "fig07": ("z", r"$z$"),
 }
