@@ -16,7 +16,7 @@ shear:
 figures:
   dpi: 200
   gallery_shapes: 12
-# a small trade study (DESIGN 6): 100 polyhedra, 200 spheres, 2 % strain, three
+# a small trade study (docs/tradeoff.md): 100 polyhedra, 200 spheres, 2 % strain, three
 # values of each knob around the default physics. Measured (docs/tradeoff.md): the
 # presets fast / accurate cost 0.18x / 4.1x (S1) and 0.30x / 6.3x (S2) of balanced;
 # largest overlap 0.049 / 0.005 / 0.0007 d (S1, fast / balanced / accurate)

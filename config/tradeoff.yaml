@@ -1,4 +1,4 @@
-# The full speed/accuracy trade study (DESIGN 6): every knob over its whole range,
+# The full speed/accuracy trade study (docs/tradeoff.md): every knob over its whole range,
 # one at a time around the default physics, against a reference at dt 5e-5, NLGS
 # tolerance 1e-6 on three seeds. Run just the trade study with
 #   snakemake -c2 results/tradeoff/tradeoff/tradeoff.csv --configfile config/tradeoff.yaml
@@ -43,6 +43,7 @@ tradeoff:
     velocity: [0.025, 0.05, 0.1, 0.2, 0.4]
     particles: [0.25, 0.5, 1, 2]
   presets:
-    fast: {dt: 5.0e-4, tolerance: 1.0e-3, max_sweeps: 200}
+    # the schema's fast preset: its walls may move 2.5x faster as its step is 2.5x longer
+    fast: {dt: 5.0e-4, tolerance: 1.0e-3, max_sweeps: 200, wall_speed_limit: 0.625}
     balanced: {}
     accurate: {dt: 1.0e-4, tolerance: 1.0e-5, max_sweeps: 5000}

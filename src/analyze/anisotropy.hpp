@@ -1,6 +1,6 @@
 #pragma once
 // Angular functions, fabric tensors and the anisotropies a, a_l, a_n, a_t
-// (paper §4, §5 and appendix "Fabric tensors"; DESIGN §8).
+// (paper §4, §5 and appendix "Fabric tensors").
 //
 // Frame: e = unit compression axis (the paper's index 3); for n = ℓ/|ℓ|,
 // cos θ = n·e, sin θ = |n × e| ≥ 0. The orthoradial direction is the meridian

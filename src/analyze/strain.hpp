@@ -1,5 +1,5 @@
 #pragma once
-// Cumulative strains and dilatancy (paper §3, DESIGN §4).
+// Cumulative strains and dilatancy (paper §3).
 //
 // Box: H along the compression axis, L and l the two lateral sizes, V = H L l.
 // The paper's closed forms (StrainDefinition::paper, the default):

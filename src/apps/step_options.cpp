@@ -15,7 +15,10 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
       ->check(in_range(0.5, 1.0))
       ->capture_default_str();
-  command.add_option("--tolerance", flags.step.nlgs.tolerance, "NLGS tolerance (quadratic-mean sweep test)")
+  command.add_option("--tolerance", flags.step.nlgs.tolerance,
+                     "NLGS tolerance: the sweeps stop when Quad = sqrt(sum |dr_c|_W^2 / sum |r_c|_W^2) is below it, "
+                     "dr_c a contact's impulse change over a sweep, |x|_W^2 = x^T W_c x with W_c its Delassus block "
+                     "(LMGC90's quadratic-mean test, in the relative velocities the impulses cause)")
       ->check(in_range(1e-14, 1.0))
       ->capture_default_str();
   command.add_option("--max-sweeps", flags.step.nlgs.max_sweeps, "NLGS sweep cap per step")

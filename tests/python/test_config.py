@@ -43,6 +43,23 @@ def test_stock_configs_are_valid(name):
     assert config_problems(config, ROOT / "workflow" / "schemas" / "config.schema.yaml") == []
 
 
+@pytest.mark.parametrize("name", ["smoke", "config", "paper", "tradeoff"])
+def test_every_preset_keeps_the_walls_stress_cap(name):
+    # a stress-driven wall exerts at most m v_limit / (dt A): a preset with a longer step
+    # and the default speed limit caps the confining stress and the run is refused
+    # (check_wall_speed_limit), so every preset keeps the default's v_limit / dt
+    from config_check import preset_physics
+    from snakemake.utils import validate
+
+    config = yaml.safe_load((ROOT / "config" / f"{name}.yaml").read_text())
+    explicit = dict(config.get("physics", {}))
+    validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
+    default = config["physics"]
+    for preset, physics in preset_physics(config, explicit).items():
+        ratio = physics["wall_speed_limit"] / physics["dt"]
+        assert ratio >= default["wall_speed_limit"] / default["dt"] * (1 - 1e-12), (name, preset, physics)
+
+
 def test_every_schema_key_has_type_range_and_description():
     from config_check import resolve
 

@@ -1,4 +1,4 @@
-# The speed/accuracy trade study (DESIGN §6): small S1 and S2 samples prepared and
+# The speed/accuracy trade study (docs/tradeoff.md): small S1 and S2 samples prepared and
 # sheared at each value of each knob, one knob at a time around the study's physics,
 # against a reference at the most accurate settings over several seeds. The runs reuse
 # the protocol's rules and flag builders; only their settings and paths differ.

@@ -237,7 +237,7 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 1.666e-4
-        description: NLGS tolerance, quadratic-mean sweep test (LMGC90's 1.666e-4)
+        description: NLGS tolerance (LMGC90's 1.666e-4) of its quadratic-mean test, Quad = sqrt(sum_c |dr_c|_W^2 / sum_c |r_c|_W^2), a sweep's impulse changes against the impulses in each contact's energy norm |x|_W^2 = x^T W_c x
       max_sweeps:
         type: integer
         minimum: 1
@@ -416,7 +416,7 @@ properties:
     additionalProperties: false
     default: {}
     description: >-
-      the speed/accuracy study (DESIGN 6): small S1 and S2 samples run deposit, compression and shear at
+      the speed/accuracy study (docs/tradeoff.md): small S1 and S2 samples run deposit, compression and shear at
       each knob value, one knob at a time around the study's physics, against a reference at the most
       accurate settings over several seeds
     properties:

@@ -1,4 +1,4 @@
-"""The speed/accuracy trade study's table (DESIGN §6): one row per run, its cost and
+"""The speed/accuracy trade study's table (docs/tradeoff.md): one row per run, its cost and
 its metrics, and each metric's error against the mean of the reference runs.
 
 Inputs, per run (`--run SAMPLE KNOB VALUE SEED SERIES SNAPSHOTS SHEAR_H5 COMPRESS_H5

@@ -5,6 +5,14 @@
 # Resources below are sized for config/paper.yaml (36 933 polyhedra, 19 998
 # spheres); README "On a cluster" says where each figure comes from and how to
 # lower them for smaller studies (--set-resources on the command line wins).
+#
+# This profile targets Snakemake 7 (Debian 12 ships 7.21): `cluster:` submits each job
+# with sbatch. Snakemake 8 dropped `cluster:`; there the same profile becomes
+#   executor: slurm                      # pip install snakemake-executor-plugin-slurm
+#   default-resources: [slurm_partition=<partition>, slurm_account=<account>, mem_mb=1000, runtime=30]
+#   set-resources: (unchanged)           # and set-threads, restart-times, jobs: unchanged
+# or, keeping this sbatch line, `executor: cluster-generic` with
+# `cluster-generic-submit-cmd:` and `cluster-generic-status-cmd: status.py`.
 cluster: >-
   mkdir -p results/slurm &&
   sbatch --parsable
@@ -32,6 +40,11 @@ printshellcmds: true
 default-resources:
   - mem_mb=1000
   - runtime=30
+# Every rule not named below takes these. Measured at the default study's sizes
+# (results/default/benchmarks/*.tsv, 2-core machine): the figures, tables and report
+# take 2-4 s and 100-150 MB, the extremes table 17 s and 21 MB at steps_scale 0.5
+# (paper.yaml runs it at 1: ~35 s), each trade-study deposit, analysis and series
+# under 1 s and 10 MB.
 set-resources:
   - deposit:mem_mb=2000
   - deposit:runtime=120
@@ -42,3 +55,12 @@ set-resources:
   - analyze:mem_mb=4000
   - analyze:runtime=240
   - series_table:mem_mb=2000
+  # the trade study's compressions and shears, 100 polyhedra / 200 spheres to 2 %
+  # strain (config.yaml): at most 184 s and 21 MB each (the reference, tolerance
+  # 1e-6); config/tradeoff.yaml's 1000 grains to 10 % with the same reference is
+  # ~10 x the grains and ~5 x the strain: an estimate of hours, so 24 h with the
+  # checkpoint carrying a run past it
+  - tradeoff_compress:mem_mb=2000
+  - tradeoff_compress:runtime=1440
+  - tradeoff_shear:mem_mb=2000
+  - tradeoff_shear:runtime=1440
