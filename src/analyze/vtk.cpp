@@ -1,6 +1,10 @@
 #include "analyze/vtk.hpp"
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -22,34 +26,79 @@ void put_number(std::ostringstream& out, double value, bool integer) {
   }
 }
 
-void put_array(std::ostringstream& out, const DataArray& array) {
-  out << "        <DataArray type=\"" << (array.integer ? "Int64" : "Float64") << "\" Name=\"" << array.name << '"';
-  if (array.components != 1) out << " NumberOfComponents=\"" << array.components << '"';
-  out << " format=\"ascii\">\n         ";
-  for (std::size_t k = 0; k < array.values.size(); ++k) {
-    out << ' ';
-    put_number(out, array.values[k], array.integer);
+// One array's bytes for the appended section: VTK's compressed layout with UInt64
+// headers, [blocks, block size, last block's size, compressed size of each block]
+// then the compressed blocks.
+std::string compressed_block_data(const std::string& raw) {
+  constexpr std::size_t block = 1 << 15;
+  const std::size_t blocks = raw.empty() ? 0 : (raw.size() + block - 1) / block;
+  std::vector<std::uint64_t> header{blocks, block, raw.empty() ? 0 : raw.size() - (blocks - 1) * block};
+  std::string data;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    const std::size_t size = std::min(block, raw.size() - k * block);
+    uLongf packed_size = compressBound(uLong(size));
+    std::string packed(packed_size, '\0');
+    if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+                  reinterpret_cast<const Bytef*>(raw.data() + k * block), uLong(size), Z_DEFAULT_COMPRESSION) != Z_OK)
+      throw std::runtime_error("vtk: zlib could not compress an array");
+    header.push_back(packed_size);
+    data.append(packed.data(), packed_size);
   }
-  out << "\n        </DataArray>\n";
+  std::string bytes(reinterpret_cast<const char*>(header.data()), header.size() * sizeof(std::uint64_t));
+  return bytes + data;
 }
 
-void put_indices(std::ostringstream& out, const char* name, const std::vector<long long>& values) {
-  out << "        <DataArray type=\"Int64\" Name=\"" << name << "\" format=\"ascii\">\n         ";
-  for (const long long value : values) out << ' ' << value;
-  out << "\n        </DataArray>\n";
-}
+// Writes the XML of the arrays; in the compressed encoding their data go to the
+// appended section, each tag naming its offset there.
+class ArrayWriter {
+ public:
+  ArrayWriter(std::ostringstream& out, Encoding encoding) : out_(out), encoding_(encoding) {}
 
-void put_cells(std::ostringstream& out, const char* tag, const std::vector<std::vector<int>>& cells) {
-  std::vector<long long> connectivity, offsets;
-  long long end = 0;
+  void put(const std::string& name, int components, const std::vector<double>& values, bool integer) {
+    out_ << "        <DataArray type=\"" << (integer ? "Int64" : "Float64") << "\" Name=\"" << name << '"';
+    if (components != 1) out_ << " NumberOfComponents=\"" << components << '"';
+    if (encoding_ == Encoding::compressed) {
+      out_ << " format=\"appended\" offset=\"" << appended_.size() << "\"/>\n";
+      appended_ += compressed_block_data(integer ? bytes_of_integers(values) : bytes_of(values));
+      return;
+    }
+    out_ << " format=\"ascii\">\n         ";
+    for (const double value : values) {
+      out_ << ' ';
+      put_number(out_, value, integer);
+    }
+    out_ << "\n        </DataArray>\n";
+  }
+  void put(const DataArray& array) { put(array.name, array.components, array.values, array.integer); }
+
+  // the raw appended section, to follow the XML's closing </PolyData>
+  const std::string& appended() const { return appended_; }
+
+ private:
+  static std::string bytes_of(const std::vector<double>& values) {
+    return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
+  }
+  static std::string bytes_of_integers(const std::vector<double>& values) {
+    std::vector<std::int64_t> whole(values.begin(), values.end());
+    return std::string(reinterpret_cast<const char*>(whole.data()), whole.size() * sizeof(std::int64_t));
+  }
+
+  std::ostringstream& out_;
+  Encoding encoding_;
+  std::string appended_;
+};
+
+void put_cells(ArrayWriter& writer, std::ostringstream& out, const char* tag, const std::vector<std::vector<int>>& cells) {
+  std::vector<double> connectivity, offsets;
+  double end = 0;
   for (const auto& cell : cells) {
     for (const int point : cell) connectivity.push_back(point);
-    end += static_cast<long long>(cell.size());
+    end += double(cell.size());
     offsets.push_back(end);
   }
   out << "      <" << tag << ">\n";
-  put_indices(out, "connectivity", connectivity);
-  put_indices(out, "offsets", offsets);
+  writer.put("connectivity", 1, connectivity, true);
+  writer.put("offsets", 1, offsets, true);
   out << "      </" << tag << ">\n";
 }
 
@@ -84,33 +133,38 @@ void PolyData::validate() const {
   for (const auto& array : cell_data) check_array(array, cell_count(), "cell");
 }
 
-std::string polydata_xml(const PolyData& data) {
+std::string polydata_file(const PolyData& data, Encoding encoding) {
   data.validate();
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n"
-         "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-         "  <PolyData>\n"
+         "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\""
+      << (encoding == Encoding::compressed ? " compressor=\"vtkZLibDataCompressor\"" : "") << ">\n"
+      << "  <PolyData>\n"
       << "    <Piece NumberOfPoints=\"" << data.points.size() << "\" NumberOfVerts=\"" << data.vertices.size()
       << "\" NumberOfLines=\"" << data.lines.size() << "\" NumberOfStrips=\"0\" NumberOfPolys=\""
       << data.polygons.size() << "\">\n";
+  ArrayWriter writer(out, encoding);
   out << "      <PointData>\n";
-  for (const auto& array : data.point_data) put_array(out, array);
+  for (const auto& array : data.point_data) writer.put(array);
   out << "      </PointData>\n      <CellData>\n";
-  for (const auto& array : data.cell_data) put_array(out, array);
+  for (const auto& array : data.cell_data) writer.put(array);
   out << "      </CellData>\n      <Points>\n";
-  DataArray points{"Points", 3, {}, false};
-  for (const Vec3& p : data.points) points.values.insert(points.values.end(), {p.x(), p.y(), p.z()});
-  put_array(out, points);
+  std::vector<double> points;
+  for (const Vec3& p : data.points) points.insert(points.end(), {p.x(), p.y(), p.z()});
+  writer.put("Points", 3, points, false);
   out << "      </Points>\n";
   std::vector<std::vector<int>> cells;
   for (const int v : data.vertices) cells.push_back({v});
-  put_cells(out, "Verts", cells);
+  put_cells(writer, out, "Verts", cells);
   cells.clear();
   for (const auto& line : data.lines) cells.push_back({line[0], line[1]});
-  put_cells(out, "Lines", cells);
-  put_cells(out, "Strips", {});
-  put_cells(out, "Polys", data.polygons);
-  out << "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  put_cells(writer, out, "Lines", cells);
+  put_cells(writer, out, "Strips", {});
+  put_cells(writer, out, "Polys", data.polygons);
+  out << "    </Piece>\n  </PolyData>\n";
+  // the appended section is raw bytes after an underscore
+  if (encoding == Encoding::compressed) out << "  <AppendedData encoding=\"raw\">\n   _" << writer.appended() << "\n  </AppendedData>\n";
+  out << "</VTKFile>\n";
   return out.str();
 }
 

@@ -1,14 +1,18 @@
 #pragma once
-// ParaView files from plain arrays: VTK XML PolyData (.vtp, ASCII) and the .pvd
-// collection that indexes them by time. No engine, no HDF5: the command that reads a
-// shear file (src/apps/vtk_command.cpp) fills a PolyData and writes the text.
+// ParaView files from plain arrays: VTK XML PolyData (.vtp) and the .pvd collection
+// that indexes them by time. No engine, no HDF5: the command that reads a packing or
+// shear file (src/apps/vtk_command.cpp) fills a PolyData and writes the file.
 //
 // A .vtp piece holds points and up to three kinds of cells, stored in VTK's order:
 // vertices (one point each), lines (two points), polygons (any number of points).
 // Cell arrays give one value per cell in that order (vertices, then lines, then
 // polygons); point arrays one value (or one tuple of `components`) per point.
-// Doubles are written with 17 significant digits, so a file read back gives the same
-// numbers; NaN and infinities are written as VTK's readers expect (nan, inf, -inf).
+// Two encodings. ascii: doubles with 17 significant digits, so a file read back gives
+// the same numbers; NaN and infinities as VTK's readers expect (nan, inf, -inf).
+// compressed (the default): every array as little-endian Float64 or Int64 bytes,
+// zlib-compressed in blocks, in one raw <AppendedData> section after the XML (VTK's
+// "appended" format with vtkZLibDataCompressor and UInt64 headers): the same numbers
+// bit for bit, a fraction of the size, read by ParaView and VTK's own reader alike.
 #include <array>
 #include <string>
 #include <vector>
@@ -38,8 +42,10 @@ struct PolyData {
   void validate() const;
 };
 
-// the .vtp text of one piece
-std::string polydata_xml(const PolyData& data);
+enum class Encoding { ascii, compressed };
+
+// the .vtp file of one piece (text, or XML followed by the appended binary section)
+std::string polydata_file(const PolyData& data, Encoding encoding = Encoding::compressed);
 
 struct CollectionEntry {
   double time = 0;

@@ -61,7 +61,7 @@ def values(element, tag, name):
 
 def test_export_vtk_holds_every_particle_and_pair(polyshear, run_files):
     out = run_files / "vtk"
-    polyshear("export-vtk", run_files / "s.h5", "--out", out)
+    polyshear("export-vtk", run_files / "s.h5", "--out", out, "--ascii")
     with h5py.File(run_files / "s.h5", "r") as handle:
         count = int(handle["snapshots"].attrs["count"])
         position = handle["snapshots/001/particles/position"][()]
@@ -131,7 +131,7 @@ def test_polyhedra_classes_add_up(polyhedra_files):
 
 def test_export_vtk_draws_polyhedra_as_their_faces(polyshear, polyhedra_files):
     out = polyhedra_files / "vtk"
-    polyshear("export-vtk", polyhedra_files / "s.h5", "--out", out, "--snapshot", "-1")
+    polyshear("export-vtk", polyhedra_files / "s.h5", "--out", out, "--snapshot", "-1", "--ascii")
     polyshear("export", polyhedra_files / "s.h5", "--snapshot", "-1", "--vertices", polyhedra_files / "v.csv")
     vertices = pd.read_csv(polyhedra_files / "v.csv", comment="#")
     counts, element = piece(out / "particles_001.vtp")
@@ -197,3 +197,51 @@ def test_vtk_reads_every_exported_polyhedra_file_as_closed_particles(polyshear, 
     assert forces.GetNumberOfLines() > 0
     for name in ("fn", "ft", "class", "points", "i", "j", "strong"):
         assert forces.GetCellData().GetArray(name) is not None, name
+
+
+def vtk_arrays(data):
+    """{(kind, name): numpy array} of every point and cell array, and the points."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    arrays = {("points", "Points"): vtk_to_numpy(data.GetPoints().GetData())}
+    for kind, attributes in (("point", data.GetPointData()), ("cell", data.GetCellData())):
+        for k in range(attributes.GetNumberOfArrays()):
+            arrays[(kind, attributes.GetArrayName(k))] = vtk_to_numpy(attributes.GetArray(k))
+    return arrays
+
+
+def test_compressed_vtk_holds_the_same_numbers_as_text_and_the_state(polyshear, polyhedra_files):
+    binary, text = polyhedra_files / "vtk-binary", polyhedra_files / "vtk-text"
+    polyshear("export-vtk", polyhedra_files / "s.h5", "--out", binary)
+    polyshear("export-vtk", polyhedra_files / "s.h5", "--out", text, "--ascii")
+    for name in ("particles_001.vtp", "forces_001.vtp", "box_001.vtp"):
+        assert b"vtkZLibDataCompressor" in (binary / name).read_bytes()[:400], name
+        packed, plain = vtk_arrays(read_with_vtk(binary / name)), vtk_arrays(read_with_vtk(text / name))
+        assert packed.keys() == plain.keys(), name
+        for key in packed:
+            assert np.array_equal(packed[key], plain[key], equal_nan=True), (name, key)
+    assert (binary / "particles_001.vtp").stat().st_size < (text / "particles_001.vtp").stat().st_size / 3
+    # each particle's arrays are its state in the shear file, bit for bit
+    particles = vtk_arrays(read_with_vtk(binary / "particles_001.vtp"))
+    owner = particles[("point", "particle")]
+    with h5py.File(polyhedra_files / "s.h5", "r") as handle:
+        state = handle["snapshots/001/particles"]
+        for name, dataset in (("velocity", "velocity"), ("spin", "angular_velocity"), ("orientation", "orientation")):
+            assert np.array_equal(particles[("point", name)], state[dataset][()][owner]), name
+        assert np.array_equal(particles[("point", "diameter")], state["diameter"][()][owner])
+    assert set(particles[("point", "shape")]) <= set(range(10))
+    forces = vtk_arrays(read_with_vtk(binary / "forces_001.vtp"))
+    force, fn = forces[("cell", "force")], forces[("cell", "fn")]
+    assert force.shape == (len(fn), 3) and (np.linalg.norm(force, axis=1) >= fn * (1 - 1e-12)).all()
+
+
+def test_any_packing_file_exports_to_vtk(polyshear, polyhedra_files):
+    out = polyhedra_files / "vtk-compress"
+    polyshear("export-vtk", polyhedra_files / "c.h5", "--out", out)
+    assert sorted(path.name for path in out.iterdir()) == ["box.pvd", "box_000.vtp", "particles.pvd",
+                                                           "particles_000.vtp"]
+    particles = vtk_arrays(read_with_vtk(out / "particles_000.vtp"))
+    with h5py.File(polyhedra_files / "c.h5", "r") as handle:
+        velocity = handle["particles/velocity"][()]
+    assert np.array_equal(particles[("point", "velocity")], velocity[particles[("point", "particle")]])
+    result = polyshear("export-vtk", polyhedra_files / "c.h5", "--out", out, "--snapshot", "0", check=False)
+    assert result.returncode == 1 and "a packing file, one state without snapshots" in result.stderr

@@ -42,7 +42,7 @@ std::vector<std::string> array_values(const std::string& text, const std::string
 }
 
 TEST(Vtk, PolyDataCountsAndArraysReadBack) {
-  const std::string text = polydata_xml(small_scene());
+  const std::string text = polydata_file(small_scene(), Encoding::ascii);
   EXPECT_EQ(attribute(text, "NumberOfPoints"), "5");
   EXPECT_EQ(attribute(text, "NumberOfVerts"), "1");
   EXPECT_EQ(attribute(text, "NumberOfLines"), "1");
@@ -64,16 +64,16 @@ TEST(Vtk, PolyDataCountsAndArraysReadBack) {
 TEST(Vtk, ArraysOfTheWrongLengthAndBadCellsAreRefused) {
   PolyData data = small_scene();
   data.cell_data[0].values.pop_back();
-  EXPECT_THROW(polydata_xml(data), std::invalid_argument);
+  EXPECT_THROW(polydata_file(data), std::invalid_argument);
   data = small_scene();
   data.lines.push_back({0, 5});
-  EXPECT_THROW(polydata_xml(data), std::invalid_argument);
+  EXPECT_THROW(polydata_file(data), std::invalid_argument);
   data = small_scene();
   data.polygons.push_back({0, 1});
-  EXPECT_THROW(polydata_xml(data), std::invalid_argument);
+  EXPECT_THROW(polydata_file(data), std::invalid_argument);
   data = small_scene();
   data.point_data[0].components = 3;
-  EXPECT_THROW(polydata_xml(data), std::invalid_argument);
+  EXPECT_THROW(polydata_file(data), std::invalid_argument);
 }
 
 TEST(Vtk, CollectionListsEveryEntry) {
