@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
   g++ cmake ninja-build git pkg-config
-  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libhdf5-dev hdf5-tools
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libhdf5-dev hdf5-tools zlib1g-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   snakemake python3-pandas python3-matplotlib python3-h5py python3-scipy
