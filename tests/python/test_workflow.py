@@ -93,3 +93,14 @@ def test_reruns_follow_what_changed_in_meaning(tmp_path):
     finally:
         restore(kept, kept_text)
         shutil.rmtree(ROOT / "results" / study, ignore_errors=True)
+
+
+def test_the_long_stages_replace_a_stale_checkpoint_instead_of_failing():
+    # a knob changed after a kill leaves a checkpoint of other settings: the rule must
+    # not fail until someone deletes it, so every compress and shear passes the flag
+    result = run_snakemake("-n", "-p", "--forceall", "--configfile", "config/smoke.yaml", "--config",
+                           "study=pytest-stale")
+    assert result.returncode == 0, result.stderr
+    long_runs = [line for line in result.stdout.splitlines() if " compress -i " in line or " shear -i " in line]
+    assert len(long_runs) >= 4
+    assert all("--discard-stale-checkpoint" in line for line in long_runs), long_runs
