@@ -13,6 +13,7 @@ rule extremes_table:
         csv=f"{RESULTS}/tradeoff/extremes.csv",
         markdown=f"{RESULTS}/tradeoff/extremes.md",
     params:
+        program=POLYSHEAR,
         steps_scale=EXTREMES["steps_scale"],
         sweep_method=config["physics"]["sweep_method"],
     log:
@@ -23,7 +24,7 @@ rule extremes_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} extremes --steps-scale {params.steps_scale} --threads {threads}"
+        "{params.program} extremes --steps-scale {params.steps_scale} --threads {threads}"
         " --sweep-method {params.sweep_method}"
         " -o {output.csv} --markdown {output.markdown} > {log} 2>&1"
 

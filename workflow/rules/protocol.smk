@@ -8,6 +8,7 @@ rule deposit:
     output:
         f"{RESULTS}/{{sample}}/deposit.h5",
     params:
+        program=POLYSHEAR,
         flags=deposit_flags,
     log:
         f"{LOGS}/{{sample}}/deposit.log",
@@ -17,7 +18,7 @@ rule deposit:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} deposit {params.flags} -o {output} > {log} 2>&1"
+        "{params.program} deposit {params.flags} -o {output} > {log} 2>&1"
 
 
 rule compress:
@@ -27,6 +28,7 @@ rule compress:
     output:
         f"{RESULTS}/{{sample}}/compress.h5",
     params:
+        program=POLYSHEAR,
         flags=compress_flags,
     log:
         f"{LOGS}/{{sample}}/compress.log",
@@ -36,7 +38,7 @@ rule compress:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} compress -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        "{params.program} compress -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
 
 
 rule shear:
@@ -46,6 +48,7 @@ rule shear:
     output:
         f"{RESULTS}/{{sample}}/shear.h5",
     params:
+        program=POLYSHEAR,
         flags=shear_flags,
     log:
         f"{LOGS}/{{sample}}/shear.log",
@@ -55,7 +58,7 @@ rule shear:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} shear -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        "{params.program} shear -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
 
 
 rule protocol_all:
@@ -71,6 +74,8 @@ rule series_table:
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         f"{RESULTS}/tables/{{sample}}_series.csv",
+    params:
+        program=POLYSHEAR,
     log:
         f"{LOGS}/{{sample}}/series_table.log",
     benchmark:
@@ -79,7 +84,7 @@ rule series_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} export {input.shear} --series {output} > {log} 2>&1"
+        "{params.program} export {input.shear} --series {output} > {log} 2>&1"
 
 
 rule analyze:
@@ -91,6 +96,8 @@ rule analyze:
         angular=f"{RESULTS}/tables/{{sample}}_angular.csv",
         pdf=f"{RESULTS}/tables/{{sample}}_force_pdf.csv",
         connectivity=f"{RESULTS}/tables/{{sample}}_connectivity.csv",
+    params:
+        program=POLYSHEAR,
     log:
         f"{LOGS}/{{sample}}/analyze.log",
     benchmark:
@@ -99,5 +106,5 @@ rule analyze:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} analyze {input.shear} --snapshots {output.snapshots}"
+        "{params.program} analyze {input.shear} --snapshots {output.snapshots}"
         " --angular {output.angular} --pdf {output.pdf} --connectivity {output.connectivity} > {log} 2>&1"

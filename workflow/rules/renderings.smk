@@ -71,6 +71,8 @@ rule vertices_table:
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         f"{RESULTS}/tables/{{sample}}_vertices.csv",
+    params:
+        program=POLYSHEAR,
     log:
         f"{LOGS}/{{sample}}/vertices_table.log",
     benchmark:
@@ -79,7 +81,7 @@ rule vertices_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} export {input.shear} --snapshot -1 --vertices {output} > {log} 2>&1"
+        "{params.program} export {input.shear} --snapshot -1 --vertices {output} > {log} 2>&1"
 
 
 rule contact_types_figure:
@@ -110,6 +112,8 @@ rule paraview_export:
         shear=f"{RESULTS}/{{sample}}/shear.h5",
     output:
         directory(f"{RESULTS}/{{sample}}/paraview"),
+    params:
+        program=POLYSHEAR,
     log:
         f"{LOGS}/{{sample}}/paraview_export.log",
     benchmark:
@@ -118,7 +122,7 @@ rule paraview_export:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} export-vtk {input.shear} --out {output} > {log} 2>&1"
+        "{params.program} export-vtk {input.shear} --out {output} > {log} 2>&1"
 
 
 rule renderings_all:

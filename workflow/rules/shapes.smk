@@ -8,6 +8,7 @@ rule shapes:
         library=f"{RESULTS}/shapes.h5",
         stats=f"{RESULTS}/tables/shapes.csv",
     params:
+        program=POLYSHEAR,
         source=shapes_source_flags,
     log:
         f"{LOGS}/shapes.log",
@@ -17,7 +18,7 @@ rule shapes:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{POLYSHEAR} shapes {params.source}"
+        "{params.program} shapes {params.source}"
         " -o {output.library} --stats {output.stats}"
         " > {log} 2>&1"
 

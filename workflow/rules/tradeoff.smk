@@ -24,6 +24,7 @@ use rule deposit as tradeoff_deposit with:
     output:
         f"{TRADEOFF_DIR}/runs/{{sample}}/deposit-N{{particles}}-seed{{seed}}.h5",
     params:
+        program=POLYSHEAR,
         flags=lambda wildcards: deposit_flags(wildcards, int(wildcards.particles), int(wildcards.seed)),
     log:
         f"{LOGS}/tradeoff/{{sample}}/deposit-N{{particles}}-seed{{seed}}.log",
@@ -43,6 +44,7 @@ use rule compress as tradeoff_compress with:
     output:
         f"{TRADEOFF_RUN}/compress.h5",
     params:
+        program=POLYSHEAR,
         flags=lambda wildcards: compress_flags(wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run)),
     log:
         f"{TRADEOFF_LOG}/compress.log",
@@ -58,6 +60,7 @@ use rule shear as tradeoff_shear with:
     output:
         f"{TRADEOFF_RUN}/shear.h5",
     params:
+        program=POLYSHEAR,
         flags=lambda wildcards: shear_flags(
             wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run), TRADEOFF.shear(wildcards.sample, wildcards.run)
         ),
@@ -74,6 +77,8 @@ use rule series_table as tradeoff_series with:
         shear=f"{TRADEOFF_RUN}/shear.h5",
     output:
         f"{TRADEOFF_RUN}/series.csv",
+    params:
+        program=POLYSHEAR,
     log:
         f"{TRADEOFF_LOG}/series.log",
     benchmark:
@@ -89,6 +94,8 @@ use rule analyze as tradeoff_analyze with:
         angular=f"{TRADEOFF_RUN}/angular.csv",
         pdf=f"{TRADEOFF_RUN}/force_pdf.csv",
         connectivity=f"{TRADEOFF_RUN}/connectivity.csv",
+    params:
+        program=POLYSHEAR,
     log:
         f"{TRADEOFF_LOG}/analyze.log",
     benchmark:
