@@ -7,6 +7,7 @@
 
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
+#include "io/h5.hpp"
 #include "io/provenance.hpp"
 #include "polyshear/version.hpp"
 
@@ -44,6 +45,15 @@ int main(int argc, char** argv) {
     return error.get_exit_code();
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
+  } catch (const polyshear::h5::Error& error) {
+    // one line, with what to do when the file is damaged
+    const std::string message = error.what();
+    const bool damaged = message.find("damaged") != std::string::npos || message.find("truncated") != std::string::npos;
+    std::fprintf(stderr, "polyshear: error: %s%s\n", message.c_str(),
+                 damaged ? "; delete the damaged file and rerun: the workflow (or the command that wrote it) "
+                           "rebuilds it from its inputs"
+                         : "");
+    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "polyshear: error: %s\n", error.what());
     return 1;

@@ -93,13 +93,11 @@ struct CompressionRun {
 CompressionRun start_or_resume(const CompressOptions& options, const CompressionParams& params,
                                const std::string& settings) {
   const auto checkpoint = checkpoint_path(options.output);
-  if (std::filesystem::exists(checkpoint)) {
-    auto file = read_compress_checkpoint(checkpoint);
-    if (resumes_from(checkpoint, file.checkpoint.settings, settings, options.checkpoint)) {
-      spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), file.checkpoint.memory.time,
-                   file.checkpoint.memory.steps);
-      return {std::move(file.packing), std::move(file.checkpoint.state), std::move(file.checkpoint.memory)};
-    }
+  auto file = found_checkpoint(checkpoint, options.checkpoint, read_compress_checkpoint);
+  if (file && resumes_from(checkpoint, file->checkpoint.settings, settings, options.checkpoint)) {
+    spdlog::info("resuming from {} at t = {} s (step {})", checkpoint.string(), file->checkpoint.memory.time,
+                 file->checkpoint.memory.steps);
+    return {std::move(file->packing), std::move(file->checkpoint.state), std::move(file->checkpoint.memory)};
   }
   CompressionRun run{read_packing(options.input), {}, std::nullopt};
   start_compression(run.packing, params);

@@ -49,7 +49,7 @@ struct ShearRun {
 ShearRun start_or_resume(const ShearOptions& options, const std::string& settings) {
   ShearRun run;
   const auto checkpoint = checkpoint_path(options.output);
-  auto file = std::filesystem::exists(checkpoint) ? std::optional(read_shear(checkpoint)) : std::nullopt;
+  auto file = found_checkpoint(checkpoint, options.checkpoint, read_shear);
   if (file && !file->checkpoint) throw std::runtime_error(checkpoint.string() + ": not a checkpoint");
   if (file && resumes_from(checkpoint, file->record.settings, settings, options.checkpoint)) {
     run.packing = std::move(file->final_state);

@@ -133,9 +133,13 @@ bool resumes_from(const std::filesystem::path& checkpoint, const std::string& st
   if (!flags.discard_stale)
     throw std::runtime_error(checkpoint.string() + " was made with other settings (" + difference +
                              "); delete it to start afresh, or pass --discard-stale-checkpoint");
-  spdlog::warn("deleting {}: it was made with other settings ({}); starting afresh", checkpoint.string(), difference);
-  std::filesystem::remove(checkpoint);
+  discard_checkpoint(checkpoint, "it was made with other settings (" + difference + ")");
   return false;
+}
+
+void discard_checkpoint(const std::filesystem::path& checkpoint, const std::string& why) {
+  spdlog::warn("deleting {}: {}; starting afresh", checkpoint.string(), why);
+  std::filesystem::remove(checkpoint);
 }
 
 }  // namespace polyshear::apps

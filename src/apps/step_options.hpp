@@ -3,9 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "io/h5.hpp"
 #include "protocol/loading.hpp"
 #include "solve/moreau_jean.hpp"
 
@@ -39,8 +42,29 @@ struct CheckpointFlags {
 };
 void add_checkpoint_flags(CLI::App& command, CheckpointFlags& flags);
 
+// Deletes a checkpoint the run will not resume from, saying why in the log.
+void discard_checkpoint(const std::filesystem::path& checkpoint, const std::string& why);
+
 // Each setting that differs between two settings JSON texts, "name: stored -> asked".
 std::string settings_difference(const std::string& stored, const std::string& asked);
+
+// The checkpoint a run finds, read by `read`; none when there is none, or when it cannot
+// be read (truncated, damaged) and flags.discard_stale lets it go (deleted, saying so,
+// and the run starts afresh); refused with what to delete otherwise.
+template <class Read>
+auto found_checkpoint(const std::filesystem::path& checkpoint, const CheckpointFlags& flags, Read read)
+    -> std::optional<decltype(read(checkpoint))> {
+  if (!std::filesystem::exists(checkpoint)) return std::nullopt;
+  try {
+    return read(checkpoint);
+  } catch (const h5::Error& error) {
+    if (!flags.discard_stale)
+      throw std::runtime_error(std::string(error.what()) + ": the checkpoint cannot be read; delete " +
+                               checkpoint.string() + " to start afresh, or pass --discard-stale-checkpoint");
+    discard_checkpoint(checkpoint, std::string("it cannot be read (") + error.what() + ")");
+    return std::nullopt;
+  }
+}
 
 // Whether a run asked with `asked` settings resumes from the checkpoint it found, made
 // with `stored` ones: yes when they agree; otherwise the run is refused with the list

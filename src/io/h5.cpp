@@ -65,13 +65,23 @@ Group Group::create_group(const std::string& name) const {
 Group Group::open_group(const std::string& name) const {
   if (!has(name)) throw Error(where(name) + ": missing group");
   hid_t id = H5Gopen2(id_, name.c_str(), H5P_DEFAULT);
-  if (id < 0) throw Error(where(name) + ": cannot open group");
+  if (id < 0) throw Error(where(name) + ": cannot open group (file damaged?)");
   return Group(Handle(id, H5Gclose), path_ == "/" ? "/" + name : path_ + "/" + name, file_);
 }
 
-bool Group::has(const std::string& name) const { return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0; }
+// "absent" and "unreadable" differ: HDF5 answers negative when the group's own
+// header is damaged, and that is not an absence
+bool Group::has(const std::string& name) const {
+  const htri_t exists = H5Lexists(id_, name.c_str(), H5P_DEFAULT);
+  if (exists < 0) throw Error(where(name) + ": unreadable (file damaged?)");
+  return exists > 0;
+}
 
-bool Group::has_attribute(const std::string& name) const { return H5Aexists(id_, name.c_str()) > 0; }
+bool Group::has_attribute(const std::string& name) const {
+  const htri_t exists = H5Aexists(id_, name.c_str());
+  if (exists < 0) throw Error(where(name) + ": unreadable attribute (file damaged?)");
+  return exists > 0;
+}
 
 template <class T>
 void Group::write_typed(const std::string& name, const std::vector<T>& data, const std::vector<hsize_t>& shape,
@@ -81,6 +91,13 @@ void Group::write_typed(const std::string& name, const std::vector<T>& data, con
   if (expected != data.size()) throw Error(where(name) + ": data size does not match its shape");
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
   auto properties = untimed_properties(H5P_DATASET_CREATE);
+  // one chunk holding the whole array, with a Fletcher-32 checksum: a damaged array
+  // fails its read instead of giving other numbers (metadata is checksummed by the
+  // 1.10 file format, File::create)
+  if (!data.empty()) {
+    H5Pset_chunk(properties.id(), static_cast<int>(shape.size()), shape.data());
+    H5Pset_fletcher32(properties.id());
+  }
   Handle dataset(H5Dcreate2(id_, name.c_str(), file_type, space.id(), H5P_DEFAULT, properties.id(), H5P_DEFAULT),
                  H5Dclose);
   if (dataset.id() < 0) throw Error(where(name) + ": cannot create dataset");
@@ -92,7 +109,7 @@ template <class T>
 std::vector<T> Group::read_typed(const std::string& name, std::vector<hsize_t>* shape, hid_t memory_type) const {
   if (!has(name)) throw Error(where(name) + ": missing dataset");
   Handle dataset(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
-  if (dataset.id() < 0) throw Error(where(name) + ": cannot open dataset");
+  if (dataset.id() < 0) throw Error(where(name) + ": cannot open dataset (file damaged?)");
   Handle type(H5Dget_type(dataset.id()), H5Tclose);
   if (H5Tget_class(type.id()) != H5Tget_class(memory_type))
     throw Error(where(name) + ": dataset has the wrong element type");
@@ -205,7 +222,11 @@ File File::create(const std::filesystem::path& path, const std::string& kind) {
   if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
   auto temporary = temporary_beside(path);
   auto creation = untimed_properties(H5P_FILE_CREATE);
-  Handle handle(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, creation.id(), H5P_DEFAULT), H5Fclose);
+  // the 1.10 format: the superblock, object headers (and so the attributes) and
+  // indexes carry checksums, so damage is found when the file is read
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(access.id(), H5F_LIBVER_V110, H5F_LIBVER_V110);
+  Handle handle(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, creation.id(), access.id()), H5Fclose);
   if (handle.id() < 0) throw Error(path.string() + ": cannot create file");
   File file(std::move(handle), path, temporary);
   file.root().set_attribute("polyshear_kind", kind);

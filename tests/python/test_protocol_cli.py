@@ -194,3 +194,28 @@ def test_inspect_says_what_each_file_holds(compressed):
     assert shear["series"]["rows"] == rows and shear["series"]["last"]["vertical_strain"] == reached >= 0.03
     assert [snapshot["target_strain"] for snapshot in shear["snapshots"]] == [0.02]
     assert shear["snapshots"][0]["contact_points"] > 0
+
+
+def test_a_damaged_checkpoint_or_input_is_refused_or_rebuilt_never_used(compressed):
+    output = compressed / "damaged.h5"
+    checkpoint = compressed / "damaged.h5.checkpoint"
+    kill_after_first_checkpoint(shear_command(compressed, output, 0.1), checkpoint)
+    checkpoint.write_bytes(checkpoint.read_bytes()[: checkpoint.stat().st_size // 2])
+    result = subprocess.run(shear_command(compressed, output, 0.1), capture_output=True, text=True)
+    assert result.returncode == 1 and "the checkpoint cannot be read; delete" in result.stderr
+    assert str(checkpoint) in result.stderr and checkpoint.exists() and not output.exists()
+    # the workflow's way: the damaged checkpoint goes, saying so, and the run starts afresh
+    result = subprocess.run(shear_command(compressed, output, 0.1) + ["--discard-stale-checkpoint"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "deleting" in result.stderr and "cannot be read" in result.stderr and output.exists()
+    # a damaged input: named, with what to do
+    damaged = compressed / "damaged-compress.h5"
+    whole = (compressed / "compress.h5").read_bytes()
+    damaged.write_bytes(whole[: len(whole) * 2 // 3])
+    command = [str(PROGRAM), "shear", "-i", str(damaged), "-o", str(compressed / "never.h5"), "--max-strain", "0.001",
+               "--snapshots", "0.001"]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 1 and str(damaged) in result.stderr
+    assert "delete the damaged file and rerun" in result.stderr
+    assert not (compressed / "never.h5").exists()

@@ -107,6 +107,41 @@ TEST_F(H5FilesTest, TruncatedFileIsNamed) {
   EXPECT_NE(message.find("truncated or damaged"), std::string::npos) << message;
 }
 
+// A bit flipped anywhere in a file is either found when the file is read (the 1.10
+// format's metadata checksums, each array's Fletcher-32) or lies where nothing is read:
+// the read never gives other numbers or text.
+TEST_F(H5FilesTest, AFlippedBitIsFoundOrHarmlessNeverReadSilently) {
+  write_example(directory / "a.h5");
+  const std::string bytes = bytes_of(directory / "a.h5");
+  int found = 0, harmless = 0;
+  for (std::size_t at = 0; at < bytes.size(); ++at) {
+    std::string damaged = bytes;
+    damaged[at] = char(damaged[at] ^ 0x10);
+    std::ofstream(directory / "flipped.h5", std::ios::binary | std::ios::trunc) << damaged;
+    std::vector<double> values;
+    std::vector<std::int32_t> ids;
+    std::string note;
+    const std::string message = error_of([&] {
+      auto file = h5::File::open(directory / "flipped.h5", "example");
+      auto group = file.root().open_group("data");
+      values = group.read_doubles("values");
+      ids = group.read_int32("ids");
+      note = group.string_attribute("note");
+    });
+    if (!message.empty()) {
+      ++found;
+      continue;
+    }
+    ++harmless;
+    EXPECT_EQ(values, (std::vector<double>{1, 2, 3, 4, 5, 6})) << "byte " << at;
+    EXPECT_EQ(ids, (std::vector<std::int32_t>{7, 8})) << "byte " << at;
+    EXPECT_EQ(note, "same content, same bytes") << "byte " << at;
+  }
+  EXPECT_GT(found, 0);
+  RecordProperty("found", found);
+  RecordProperty("harmless", harmless);
+}
+
 TEST_F(H5FilesTest, ForeignHdf5FileIsNamed) {
   {
     hid_t id = H5Fcreate((directory / "foreign.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
