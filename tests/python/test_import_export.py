@@ -48,6 +48,27 @@ def test_import_names_the_row_and_its_problem(polyshear, tmp_path, bad_row, prob
     assert "in.csv: line 6 (data row 3)" in error and problem in error
 
 
+@pytest.fixture(scope="module")
+def million_rows():
+    """10^6 spheres d = 0.5 on a unit lattice in a 100^3 box, as CSV data lines."""
+    centres = (np.stack(np.meshgrid(*[np.arange(100)] * 3, indexing="ij"), axis=-1).reshape(-1, 3) + 0.5)
+    return [f"{x:.1f},{y:.1f},{z:.1f},0.5" for x, y, z in centres]
+
+
+@pytest.mark.parametrize("row, bad, problem", [
+    (700_000, "50.5,nan,3.5,0.5", "line 700002 (data row 700001): column 'y' is not finite"),
+    (999_999, "99.5,99.5,99.5,-0.5", "line 1000001 (data row 1000000): diameter d must be > 0"),
+    (3, "99.9,0.5,3.5,0.5", "line 5 (data row 4): the sphere (centre 99.9 on x, d 0.5) reaches 0.15 m beyond the x+ wall"),
+    (654_321, "0.5,0.5,0.5,0.5", "data rows 1 (line 2) and 654322 (line 654323) overlap"),
+])
+def test_a_million_row_import_with_one_bad_row_names_it_and_writes_nothing(polyshear, tmp_path, million_rows,
+                                                                           row, bad, problem):
+    lines = list(million_rows)
+    lines[row] = bad
+    error = refused_import(polyshear, tmp_path, "x,y,z,d\n" + "\n".join(lines) + "\n", box="0,0,0,100,100,100")
+    assert problem in error, error
+
+
 def test_import_names_both_overlapping_rows(polyshear, tmp_path):
     error = refused_import(polyshear, tmp_path, GOOD + "0.8,0.8,0.8,0.1\n0.25,0.2,0.2,0.1\n")
     assert "data rows 1 (line 2) and 4 (line 5) overlap by 0.05 m" in error
