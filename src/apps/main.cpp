@@ -2,7 +2,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "apps/cli_checks.hpp"
@@ -12,6 +14,10 @@
 #include "polyshear/version.hpp"
 
 int main(int argc, char** argv) {
+  // a write beyond the file-size limit (ulimit -f) fails with EFBIG, which the writer
+  // reports and cleans up after, instead of the signal killing the program silently
+  // with a temporary file left behind
+  std::signal(SIGXFSZ, SIG_IGN);
   // logs go to stderr so that stdout stays machine-readable (--json outputs)
   spdlog::set_default_logger(spdlog::stderr_color_mt("polyshear"));
   spdlog::set_pattern("[%H:%M:%S] %v");
@@ -53,7 +59,11 @@ int main(int argc, char** argv) {
                  damaged ? "; delete the damaged file and rerun: the workflow (or the command that wrote it) "
                            "rebuilds it from its inputs"
                          : "");
-    return 1;
+    // HDF5 1.10's exit handler crashes closing a file whose write failed (a full disk,
+    // a file-size limit); every output is a temporary already removed, so nothing is
+    // left to write: leave without it
+    std::fflush(nullptr);
+    std::_Exit(1);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "polyshear: error: %s\n", error.what());
     return 1;

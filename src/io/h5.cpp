@@ -100,9 +100,9 @@ void Group::write_typed(const std::string& name, const std::vector<T>& data, con
   }
   Handle dataset(H5Dcreate2(id_, name.c_str(), file_type, space.id(), H5P_DEFAULT, properties.id(), H5P_DEFAULT),
                  H5Dclose);
-  if (dataset.id() < 0) throw Error(where(name) + ": cannot create dataset");
+  if (dataset.id() < 0) throw Error(where(name) + ": cannot create dataset (disk full or over the file-size limit?)");
   if (!data.empty() && H5Dwrite(dataset.id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw Error(where(name) + ": cannot write dataset");
+    throw Error(where(name) + ": cannot write dataset (disk full or over the file-size limit?)");
 }
 
 template <class T>
@@ -261,7 +261,8 @@ std::string File::kind() const { return root().string_attribute("polyshear_kind"
 
 void File::commit() {
   if (temporary_.empty()) throw Error(path_.string() + ": file is not open for writing");
-  if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(path_.string() + ": cannot flush");
+  if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0)
+    throw Error(path_.string() + ": cannot write (disk full or over the file-size limit?); nothing was written");
   handle_.close();
   std::filesystem::rename(temporary_, path_);
   temporary_.clear();

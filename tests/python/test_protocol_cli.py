@@ -219,3 +219,24 @@ def test_a_damaged_checkpoint_or_input_is_refused_or_rebuilt_never_used(compress
     assert result.returncode == 1 and str(damaged) in result.stderr
     assert "delete the damaged file and rerun" in result.stderr
     assert not (compressed / "never.h5").exists()
+
+
+def test_a_full_disk_stops_the_run_cleanly_and_it_resumes_once_space_is_back(compressed):
+    import resource
+
+    def small_files():  # every file the run writes may hold 40 kB: far less than a shear file
+        resource.setrlimit(resource.RLIMIT_FSIZE, (40_000, 40_000))
+
+    output = compressed / "full.h5"
+    checkpoint = compressed / "full.h5.checkpoint"
+    kill_after_first_checkpoint(shear_command(compressed, output, 0.1), checkpoint)
+    kept = checkpoint.read_bytes()
+    result = subprocess.run(shear_command(compressed, output, 0.1), capture_output=True, text=True,
+                            preexec_fn=small_files)
+    assert result.returncode == 1, result.stderr
+    assert "resuming from" in result.stderr and "cannot write (disk full or over the file-size limit?)" in result.stderr
+    # no half file Snakemake could take as done, no temporary left, the checkpoint as it was
+    assert not output.exists() and not list(compressed.glob(".full.h5*"))
+    assert checkpoint.read_bytes() == kept
+    resume(shear_command(compressed, output, 0.1), output, checkpoint)
+    assert output.exists()
