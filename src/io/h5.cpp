@@ -14,9 +14,18 @@ struct SilenceHdf5Errors {
 };
 const SilenceHdf5Errors silence_hdf5_errors;
 
+// Where a file is written before it is renamed onto its path. The temporaries of
+// earlier writers of that path that were killed (SIGKILL leaves them) are removed
+// first: no two jobs write one output, so any such file is stale.
 std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  auto name = path.filename().string();
-  return path.parent_path() / ("." + name + ".tmp-" + std::to_string(getpid()));
+  const auto name = path.filename().string();
+  const auto folder = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const std::string stale_prefix = "." + name + ".tmp-";
+  std::error_code ignored;
+  if (std::filesystem::is_directory(folder, ignored))
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ignored))
+      if (entry.path().filename().string().rfind(stale_prefix, 0) == 0) std::filesystem::remove(entry.path(), ignored);
+  return path.parent_path() / (stale_prefix + std::to_string(getpid()));
 }
 
 // Object creation properties with time tracking off: a file's bytes then depend on

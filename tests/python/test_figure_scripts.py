@@ -167,3 +167,11 @@ def test_series_figures_draw_replicas_as_mean_and_spread(tmp_path):
                          "--sample", "S2", str(tmp_path / "S2.h5"), "--figure", "fig04", "--dpi", "50",
                          "--output", str(png)])
     assert Image.open(png).size[0] > 100
+
+
+def test_a_killed_writers_temporary_is_removed_by_the_next_write(tmp_path):
+    from outputs import write_text
+    (tmp_path / ".t.csv.tmp-99999.csv").write_text("half a table")
+    (tmp_path / ".other.csv.tmp-99999.csv").write_text("another output's")
+    write_text(tmp_path / "t.csv", "a\n1\n")
+    assert sorted(path.name for path in tmp_path.iterdir()) == [".other.csv.tmp-99999.csv", "t.csv"]

@@ -96,7 +96,12 @@ def csv_comment(provenance):
 
 
 def _temporary(path):
+    """Where path is written before it is renamed onto path. The temporaries of earlier
+    writers of path that were killed (SIGKILL leaves them) are removed first: no two
+    jobs write one output, so any such file is stale."""
     path = Path(path)
+    for stale in path.parent.glob(f".{path.name}.tmp-*"):
+        stale.unlink(missing_ok=True)
     return path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
 
 

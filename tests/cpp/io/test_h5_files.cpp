@@ -84,6 +84,17 @@ TEST_F(H5FilesTest, UncommittedFileLeavesNothingBehind) {
   EXPECT_TRUE(fs::is_empty(directory));
 }
 
+// a writer killed mid-write (SIGKILL) leaves its temporary; the next writer of that
+// output removes it, and only it
+TEST_F(H5FilesTest, AKilledWritersTemporaryIsRemovedByTheNextWrite) {
+  std::ofstream(directory / ".a.h5.tmp-99999") << "half a file";
+  std::ofstream(directory / ".other.h5.tmp-99999") << "another output's";
+  write_example(directory / "a.h5");
+  EXPECT_FALSE(fs::exists(directory / ".a.h5.tmp-99999"));
+  EXPECT_TRUE(fs::exists(directory / ".other.h5.tmp-99999"));
+  EXPECT_TRUE(fs::exists(directory / "a.h5"));
+}
+
 TEST_F(H5FilesTest, MissingFileIsNamed) {
   auto message = error_of([&] { h5::File::open(directory / "absent.h5", "example"); });
   EXPECT_NE(message.find("absent.h5: no such file"), std::string::npos) << message;
