@@ -134,7 +134,8 @@ Json fclib_contents(const std::string& path) {
 Json describe(const std::string& path) {
   const auto file = h5::File::open_any(path);
   const std::string kind = file.kind();
-  Json description = {{"file", path}, {"kind", kind}, {"provenance", provenance_of(file)}};
+  Json description = {{"file", path}, {"kind", kind}};
+  if (auto provenance = provenance_of(file); !provenance.is_null()) description["provenance"] = provenance;
   Json contents;
   if (kind == "shape-library") contents = shape_library_contents(path);
   if (kind == "packing") contents = packing_file_contents(path);
