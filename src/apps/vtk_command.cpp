@@ -25,6 +25,7 @@
 // are not drawn. Every file is written atomically.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -112,10 +113,9 @@ vtk::PolyData particles_of(const Packing& packing) {
   return data;
 }
 
-vtk::PolyData forces_of(const Snapshot& snapshot) {
-  const auto& contacts = snapshot.contacts;
-  const auto& position = snapshot.packing.scene.state.position;
-  const int particles = snapshot.packing.particles;
+vtk::PolyData forces_of(const Packing& packing, const ContactSnapshot& contacts) {
+  const auto& position = packing.scene.state.position;
+  const int particles = packing.particles;
   vtk::PolyData data;
   std::vector<double> ids;
   for (int b = 0; b < particles; ++b) {
@@ -175,11 +175,11 @@ struct ExportedState {
   std::size_t index = 0;  // the NNN of the file names
   double time = 0;        // the .pvd timestep
   Packing packing;
-  std::optional<Snapshot> snapshot;  // with its contacts; none for a packing file
+  std::optional<ContactSnapshot> contacts;  // none for a packing file
 };
 
 std::vector<ExportedState> shear_states(const VtkOptions& options) {
-  auto shear = read_shear(options.input);
+  auto shear = read_shear(options.input);  // the states are moved out of it
   auto& snapshots = shear.record.snapshots;
   if (snapshots.empty()) throw std::runtime_error(options.input + ": holds no snapshot to export");
   std::vector<std::size_t> chosen;
@@ -193,9 +193,15 @@ std::vector<ExportedState> shear_states(const VtkOptions& options) {
   if (options.only.empty())
     for (std::size_t k = 0; k < snapshots.size(); ++k) chosen.push_back(k);
   std::vector<ExportedState> states;
-  for (const std::size_t k : chosen) {
-    const Snapshot& snapshot = snapshots[k];
-    states.push_back({k, options.time_axis ? snapshot.time : snapshot.vertical_strain, snapshot.packing, snapshot});
+  for (std::size_t c = 0; c < chosen.size(); ++c) {
+    const std::size_t k = chosen[c];
+    Snapshot& snapshot = snapshots[k];
+    const double time = options.time_axis ? snapshot.time : snapshot.vertical_strain;
+    // a snapshot named again later is copied, else moved
+    if (std::find(chosen.begin() + long(c) + 1, chosen.end(), k) != chosen.end())
+      states.push_back({k, time, snapshot.packing, snapshot.contacts});
+    else
+      states.push_back({k, time, std::move(snapshot.packing), std::move(snapshot.contacts)});
   }
   return states;
 }
@@ -224,7 +230,7 @@ void run_vtk(const VtkOptions& options) {
     };
     write("particles", particles_of(state.packing), particles);
     write("box", box_of_walls(state.packing), box);
-    if (state.snapshot) write("forces", forces_of(*state.snapshot), forces);
+    if (state.contacts) write("forces", forces_of(state.packing, *state.contacts), forces);
   }
   h5::write_text_atomically(directory / "particles.pvd", vtk::collection_xml(particles));
   h5::write_text_atomically(directory / "box.pvd", vtk::collection_xml(box));

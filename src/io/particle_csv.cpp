@@ -186,7 +186,6 @@ std::string format_double(double value) {
 }
 
 void check_inside(const SphereRow& sphere, const SphereImport& import, const std::filesystem::path& path) {
-  static const char* const wall_names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
   const double radius = sphere.diameter / 2;
   for (int axis = 0; axis < 3; ++axis) {
     const double beyond_lo = import.box.lo[axis] - (sphere.centre[axis] - radius);
@@ -197,7 +196,7 @@ void check_inside(const SphereRow& sphere, const SphereImport& import, const std
       throw std::runtime_error(line_and_row(path, sphere.line, sphere.row) + ": the sphere (centre " +
                                format_double(sphere.centre[axis]) + " on " + "xyz"[axis] + ", d " +
                                format_double(sphere.diameter) + ") reaches " + format_double(beyond) +
-                               " m beyond the " + wall_names[2 * axis + side] + " wall of the box (tolerance " +
+                               " m beyond the " + wall_name(2 * axis + side) + " wall of the box (tolerance " +
                                format_double(import.overlap_tolerance) + " m)");
   }
 }

@@ -87,10 +87,14 @@ constexpr int attempts_per_particle = 20000;
 
 }  // namespace
 
+const char* wall_name(int k) {
+  static const char* const names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  return names[k];
+}
+
 std::string body_name(const Packing& packing, int body) {
-  static const char* const wall_names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-  for (std::size_t k = 0; k < 6; ++k)
-    if (packing.walls[k] == body) return std::string("the ") + wall_names[k] + " wall";
+  for (int k = 0; k < 6; ++k)
+    if (packing.walls[std::size_t(k)] == body) return std::string("the ") + wall_name(k) + " wall";
   return "particle " + std::to_string(body);
 }
 

@@ -40,6 +40,8 @@ struct Packing {
   std::vector<int> hull_library_shape;   // [scene.model.hulls] library shape each hull was made from, -1 unknown
 };
 
+// Wall k of the box (0..5) as a message names it: "x-", "x+", "y-", "y+", "z-", "z+".
+const char* wall_name(int k);
 // A body as a message names it: "particle 12" (file order) or "the z+ wall".
 std::string body_name(const Packing& packing, int body);
 
