@@ -236,3 +236,31 @@ def test_a_killed_writers_temporary_is_removed_by_the_next_write(tmp_path):
     (tmp_path / ".other.csv.tmp-99999.csv").write_text("another output's")
     write_text(tmp_path / "t.csv", "a\n1\n")
     assert sorted(path.name for path in tmp_path.iterdir()) == [".other.csv.tmp-99999.csv", "t.csv"]
+
+
+FIGURE_SCRIPTS = ["anisotropy_figures", "class_figures", "fig01_contact_types", "fig02_gallery", "fig03_packing",
+                  "fig06_stress_dilatancy", "fig08_connectivity", "fig11_polar", "fig14_force_map", "fig15_force_pdf",
+                  "fig19_class_force_map", "fig20_class_pdf", "pareto_figure", "series_figures",
+                  "shape_library_figure"]
+
+
+def test_the_shared_figure_options_default_and_repeat():
+    import argparse
+    from outputs import add_figure_arguments
+    parser = add_figure_arguments(argparse.ArgumentParser())
+    args = parser.parse_args(["--output", "a.png", "--output", "a.pdf"])
+    assert args.dpi == 200 and args.output == ["a.png", "a.pdf"]
+    assert parser.parse_args(["--dpi", "72", "--output", "a.png"]).dpi == 72
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--dpi", "72"])  # --output is required
+
+
+@pytest.mark.parametrize("script", FIGURE_SCRIPTS)
+def test_every_figure_script_takes_the_shared_options(script, capsys):
+    import importlib
+    with pytest.raises(SystemExit) as stop:
+        importlib.import_module(script).main(["--help"])
+    assert stop.value.code == 0
+    shown = " ".join(capsys.readouterr().out.split())
+    assert "--dpi DPI resolution of raster (.png) outputs in dots per inch (default 200)" in shown
+    assert "--output OUTPUT figure file (.png or .pdf); repeatable" in shown

@@ -11,7 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 COLUMNS = ["epsq", "q_over_p", "a", "a_l", "a_n", "a_t", "prediction"]
 MARKERS = {"S1": "o", "S2": "s"}
@@ -53,8 +54,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SNAPSHOTS_CSV"), required=True)
     parser.add_argument("--figure", choices=["fig12", "fig13"], required=True)
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True)
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: read_snapshots(path) for name, path in args.sample}
     draw = anisotropy_figure if args.figure == "fig12" else prediction_figure

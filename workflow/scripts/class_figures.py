@@ -20,7 +20,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 CLASSES = ("s", "d", "t")
 COLOUR = {"s": "C3", "d": "C2", "t": "C0", "sdt": "k"}  # the paper's red, green, blue
@@ -104,8 +105,7 @@ def main(argv=None):
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SNAPSHOTS_CSV"), required=True,
                         help="a sample's name (S1) and its snapshot table; repeatable")
     parser.add_argument("--figure", choices=sorted(FIGURES), required=True)
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: read_snapshots(path, args.figure) for name, path in args.sample}
     provenance = {name: provenance_of_csv(path).get("program", "") for name, path in args.sample}

@@ -20,8 +20,8 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 from scipy.spatial import ConvexHull  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import (figure_arguments, open_polyshear_h5, provenance_of_h5, read_table, run, save_figure,  # noqa: E402
-                     snapshot_index)
+from outputs import (add_figure_arguments, figure_arguments, open_polyshear_h5, provenance_of_h5,  # noqa: E402
+                     read_table, run, save_figure, snapshot_index)
 
 VERTICES = ["particle", "x", "y", "z"]
 CLASS_NAME = {1: "simple", 2: "double", 3: "triple"}
@@ -117,8 +117,7 @@ def main(argv=None):
     parser.add_argument("--vertices", required=True,
                         help="the particles' world vertices at the same snapshot (CSV particle,x,y,z)")
     parser.add_argument("--snapshot", type=int, default=-1, help="snapshot index (default -1: the last)")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     contacts = read_contacts(args.shear, args.snapshot)
     vertices = read_vertices(args.vertices)

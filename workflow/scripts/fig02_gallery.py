@@ -11,7 +11,8 @@ import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import open_polyshear_h5, provenance_of_h5, run, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, open_polyshear_h5, provenance_of_h5,  # noqa: E402
+                     run, save_figure)
 
 LIGHT = np.array([0.4, -0.5, 0.77])
 BASE_COLOUR = np.array([0.62, 0.58, 0.52])  # ballast grey
@@ -86,8 +87,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("library", help="shape library (HDF5) written by `polyshear shapes`")
     parser.add_argument("--count", type=int, default=12, help="grains to show")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if args.count < 1:
         parser.error("--count must be >= 1")
@@ -97,8 +97,7 @@ def main(argv=None):
 
 
 def from_snakemake(rule):
-    return [rule.input[0], "--count", rule.params.grains, "--dpi", rule.params.dpi,
-            "--output", rule.output.png, "--output", rule.output.pdf]
+    return [rule.input[0], "--count", rule.params.grains, *figure_arguments(rule)]
 
 
 if __name__ == "__main__":

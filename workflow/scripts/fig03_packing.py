@@ -22,7 +22,8 @@ from matplotlib.collections import EllipseCollection, LineCollection, PolyCollec
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from geometry import polyhedron_volume, world_polyhedra  # noqa: E402
-from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, open_polyshear_h5, provenance_of_h5,  # noqa: E402
+                     run, sample_arguments, save_figure)
 
 COLOUR = {"S1": np.array([0.62, 0.58, 0.52]), "S2": np.array([0.40, 0.58, 0.80])}
 LABEL = {"S1": "S1 (polyhedra)", "S2": "S2 (spheres)"}
@@ -204,8 +205,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "PACKING_H5"), required=True,
                         help="a sample's name (S1, S2) and its compressed packing; repeatable")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: read_packing(path) for name, path in args.sample}
     provenance = {name: provenance_of_h5(path).get("git_commit", "") for name, path in args.sample}

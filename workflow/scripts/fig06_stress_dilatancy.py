@@ -24,7 +24,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 COLUMNS = ["epsq", "epsp", "p", "q"]
 STYLE = {"S1": dict(color="C3", marker="o", label="S1 (polyhedra)"),
@@ -102,8 +103,7 @@ def main(argv=None):
     parser.add_argument("--window", type=float, default=DEFAULT_WINDOW,
                         help="half-width w in eps_q of the least-squares window for d eps_p/d eps_q "
                              f"(default {DEFAULT_WINDOW})")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if not args.window > 0:
         raise SystemExit(f"error: --window {args.window}: must be positive")

@@ -13,7 +13,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, read_table, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 COLUMNS = ["snapshot", "epsq", "c", "P"]
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
@@ -52,8 +53,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "CONNECTIVITY_CSV"), required=True,
                         help="a sample's name (S1, S2) and its connectivity table; repeatable")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: last_connectivity(path) for name, path in args.sample}
     provenance = {name: provenance_of_csv(path).get("program", "") for name, path in args.sample}

@@ -29,7 +29,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 ANGULAR = ["snapshot", "epsq", "theta", "P", "mean_length", "mean_fn", "mean_ft"]
 SNAPSHOT = ["snapshot", "epsq", "a_fit", "a_n_fit", "a_t_fit", "a_l_fit"]
@@ -126,8 +127,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sample", nargs=3, action="append", metavar=("NAME", "ANGULAR_CSV", "SNAPSHOTS_CSV"),
                         required=True, help="a sample's name (S1, S2), its angular and its snapshot table; repeatable")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: last_snapshot(angular, snapshots) for name, angular, snapshots in args.sample}
     provenance = {name: {"angular": provenance_of_csv(angular).get("program", ""),

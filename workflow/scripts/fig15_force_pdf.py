@@ -26,7 +26,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 PDF = ["snapshot", "epsq", "bins", "f", "density"]
 SNAPSHOT = ["snapshot", "epsq", "beta", "alpha"]
@@ -132,8 +133,7 @@ def main(argv=None):
     parser.add_argument("--sample", nargs=3, action="append", metavar=("NAME", "FORCE_PDF_CSV", "SNAPSHOTS_CSV"),
                         required=True,
                         help="a sample's name (S1, S2), its force-pdf and its snapshot table; repeatable")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: last_pdf(pdf, snapshots) for name, pdf, snapshots in args.sample}
     provenance = {name: {"force_pdf": provenance_of_csv(pdf).get("program", ""),

@@ -16,7 +16,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     sample_arguments, save_figure)
 
 PDF = ["snapshot", "epsq", "class", "bins", "f", "density"]
 STYLE = {"s": dict(color="C3", marker="o", label="simple (s)"), "d": dict(color="C2", marker="s", label="double (d)"),
@@ -76,8 +77,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "FORCE_PDF_CSV"), required=True,
                         help="a sample's name (S1) and its force-pdf table; repeatable")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: last_snapshot(path) for name, path in args.sample}
     provenance = {name: provenance_of_csv(path).get("program", "") for name, path in args.sample}

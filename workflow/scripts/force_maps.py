@@ -4,7 +4,7 @@ import argparse
 
 import numpy as np
 
-from outputs import provenance_of_h5, save_figure
+from outputs import add_figure_arguments, provenance_of_h5, save_figure
 
 
 def box_frame(data):
@@ -30,8 +30,7 @@ def force_map_main(argv, description, sample_names, read_snapshot, make_figure):
     parser.add_argument("--snapshot", type=int, default=-1, help="snapshot index (default -1: the last)")
     parser.add_argument("--slab", type=float, default=1.0,
                         help="half-thickness of the slab about the mid-plane, in mean diameters")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if args.slab <= 0:
         parser.error("--slab must be > 0")

@@ -142,8 +142,22 @@ def sample_arguments(rule, *inputs):
     return arguments
 
 
+DEFAULT_DPI = 200
+
+
+def add_figure_arguments(parser):
+    """Registers the options every figure script shares on an argparse parser: --dpi
+    (the resolution of raster outputs) and --output (repeatable, one file per format).
+    figure_arguments() builds the matching argv for a figure rule."""
+    parser.add_argument("--dpi", type=int, default=DEFAULT_DPI,
+                        help=f"resolution of raster (.png) outputs in dots per inch (default {DEFAULT_DPI})")
+    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    return parser
+
+
 def figure_arguments(rule):
-    """The resolution and the PNG + PDF outputs of a figure rule."""
+    """The resolution and the PNG + PDF outputs of a figure rule (the options that
+    add_figure_arguments() registers)."""
     return ["--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
 
 

@@ -15,7 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import figure_arguments, provenance_of_csv, read_table, run, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, provenance_of_csv, read_table, run,  # noqa: E402
+                     save_figure)
 
 ERROR = "critical_q_over_p_error"
 NOISE = "critical_q_over_p_noise"
@@ -70,8 +71,7 @@ def pareto_figure(table):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("table", help="tradeoff.csv, the table of tradeoff_table.py")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     table = read_table(args.table, COLUMNS, "trade study")
     table["value"] = table["value"].fillna("").astype(str)

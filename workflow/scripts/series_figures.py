@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import open_polyshear_h5, provenance_of_h5, figure_arguments, run, sample_arguments, save_figure  # noqa: E402
+from outputs import (add_figure_arguments, figure_arguments, open_polyshear_h5, provenance_of_h5,  # noqa: E402
+                     run, sample_arguments, save_figure)
 
 STYLE = {"S1": dict(color="C3", label="S1 (polyhedra)"), "S2": dict(color="C0", label="S2 (spheres)")}
 FIGURES = {
@@ -80,8 +81,7 @@ def main(argv=None):
     parser.add_argument("--sample", nargs=2, action="append", metavar=("NAME", "SHEAR_H5"), required=True,
                         help="a run's name (S1, S2, or a replica S1-r2 ...) and its shear file; repeatable")
     parser.add_argument("--figure", choices=sorted(FIGURES), required=True)
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     samples = {name: read_series(path) for name, path in args.sample}
     provenance = {name: provenance_of_h5(path).get("git_commit", "") for name, path in args.sample}

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from outputs import provenance_of_csv, run, save_figure  # noqa: E402
+from outputs import add_figure_arguments, figure_arguments, provenance_of_csv, run, save_figure  # noqa: E402
 from shape_statistics import read_shapes  # noqa: E402
 
 
@@ -55,15 +55,14 @@ def library_figure(table):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("shapes_csv", help="per-shape table written by `polyshear shapes --stats`")
-    parser.add_argument("--dpi", type=int, default=200)
-    parser.add_argument("--output", action="append", required=True, help="figure file (.png or .pdf); repeatable")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
     table = read_shapes(args.shapes_csv)
     save_figure(library_figure(table), args.output, provenance_of_csv(args.shapes_csv), args.dpi)
 
 
 def from_snakemake(rule):
-    return [rule.input[0], "--dpi", rule.params.dpi, "--output", rule.output.png, "--output", rule.output.pdf]
+    return [rule.input[0], *figure_arguments(rule)]
 
 
 if __name__ == "__main__":
