@@ -157,9 +157,10 @@ def reproduction_csv(path):
 
 
 def trends_csv(path):
-    path.write_text("# program: workflow/scripts/trends_table.py\ntrend,paper,test,ours,verdict,note\n"
-                    "polyhedra are stronger,\"§3, Fig. 4\",q/p(S1) > q/p(S2),ratio 2,holds,\n"
-                    "a claim of no section,the abstract,x,y,not resolved,\n")
+    path.write_text("# program: workflow/scripts/trends_table.py\ntrend,paper,test,ours,verdict,scatter,note\n"
+                    "polyhedra are stronger,\"§3, Fig. 4\",q/p(S1) > q/p(S2),ratio 2,holds,"
+                    "margin +0.23 against scatter 0.05,\n"
+                    "a claim of no section,the abstract,x,y,not resolved,margin +0.3 against scatter 0.5,\n")
 
 
 def test_report_puts_the_paper_beside_ours_in_its_sections(tmp_path):
@@ -189,6 +190,7 @@ def test_report_puts_the_paper_beside_ours_in_its_sections(tmp_path):
     # the trend under its section, the figure there with its caption, the rest after
     section3 = page[page.index('id="sec3"'):page.index('id="sec4"')]
     assert "polyhedra are stronger" in section3 and "q/p against the shear strain" in section3
+    assert "margin +0.23 against scatter 0.05" in section3
     assert "a claim of no section" in page[page.index('id="other-trends"'):]
     assert "<h3>Shapes</h3>" in page and "sphericity" in page
     with pytest.raises(SystemExit, match="absent.png"):
