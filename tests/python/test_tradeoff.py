@@ -1,5 +1,9 @@
 """The trade study: its table on synthetic runs with known answers, its Pareto figure,
-the physics presets and the schema's checks of the tradeoff section."""
+failed runs as rows of their own, the stages that record a failure, the physics
+presets and the schema's checks of the tradeoff section."""
+import json
+import sys
+
 import h5py
 import numpy as np
 import pandas as pd
@@ -9,6 +13,7 @@ from conftest import ROOT, run_snakemake
 from snakemake.utils import validate
 
 import pareto_figure
+import tradeoff_stage
 import tradeoff_table
 from config_check import check_config, config_problems, preset_physics
 from tradeoff_runs import TradeoffRuns, keep_wall_stress_cap
@@ -59,16 +64,29 @@ def benchmark(path, seconds):
 
 def run_arguments(tmp_path, name, sample, knob, value, seed, critical_q_over_p, a=0.1,
                   gaps=(0.0, -0.001, -0.003), compress_s=3.0, shear_s=1.0):
-    """The --run arguments of one synthetic run: 10 particles of d = 0.1, compression 960 steps."""
+    """The --run arguments of one synthetic run: 10 particles of d = 0.1, compression 960 steps;
+    its status '-' (finished)."""
     folder = tmp_path / name
     folder.mkdir()
     series = folder / "series.csv"
     series.write_text(HEADER + series_table(critical_q_over_p).to_csv(index=False))
     snapshots = folder / "snapshots.csv"
     snapshots.write_text(HEADER + snapshots_table(a).to_csv(index=False))
-    return ["--run", sample, knob, value, seed, series, snapshots,
+    return ["--run", sample, knob, value, seed, "-", series, snapshots,
             shear_file(folder / "shear.h5", gaps, np.full(10, 0.1)), packing_file(folder / "compress.h5", 960),
             benchmark(folder / "compress.tsv", compress_s), benchmark(folder / "shear.tsv", shear_s)]
+
+
+FAILURE = "polyshear: error: no equilibrium after 60 s of simulated time (kinetic 3.1e-02, stress mismatch 4.20%)"
+
+
+def failed_run_arguments(tmp_path, name, sample, knob, value, seed, stage="compress", reason=FAILURE):
+    """The --run arguments of a run whose stage failed: its status file, and none of its files."""
+    folder = tmp_path / name
+    folder.mkdir()
+    status = folder / "analyze.status"
+    status.write_text(json.dumps({"finished": False, "stage": stage, "exit_status": 1, "reason": reason}))
+    return ["--run", sample, knob, value, seed, status, *(folder / f"absent-{index}" for index in range(6))]
 
 
 def build_table(tmp_path, *runs):
@@ -138,7 +156,7 @@ def test_table_needs_two_reference_seeds(tmp_path):
 
 def test_table_names_a_missing_column(tmp_path):
     arguments = run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30)
-    series = arguments[5]
+    series = arguments[6]
     series.write_text(HEADER + series_table(0.3).drop(columns="sweeps").to_csv(index=False))
     with pytest.raises(SystemExit, match=r"series.csv: missing columns \['sweeps'\]"):
         build_table(tmp_path, arguments, run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32))
@@ -150,6 +168,138 @@ def test_pareto_figure_writes_png_and_pdf(tmp_path):
     pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "60", "--output", str(png), "--output", str(pdf)])
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert pdf.read_bytes()[:5] == b"%PDF-"
+
+
+def test_a_failed_run_is_a_row_with_its_reason_and_the_table_and_figure_are_written(tmp_path):
+    table = build_table(
+        tmp_path,
+        run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30, a=0.10),
+        run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32, a=0.12),
+        failed_run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1),
+        run_arguments(tmp_path, "fast", "S2", "preset", "fast", 1, 0.40, a=0.2, gaps=(-0.02,)))
+    assert list(table.columns[:6]) == ["sample", "knob", "value", "seed", "finished", "reason"]
+    failed = table.set_index("knob").loc["dt"]
+    assert failed["finished"] == "no"
+    assert failed["reason"] == f"compress: exit status 1: {FAILURE}"
+    assert all(failed[name] == "" for name in tradeoff_table.COST + tradeoff_table.METRICS
+               + ["critical_q_over_p_error", "critical_q_over_p_noise", "critical_q_over_p_below_noise"])
+    # the others as without it: the preset's error against the two references
+    finished = table[table.finished == "yes"].set_index("knob")
+    assert list(finished.index) == ["reference", "reference", "preset"]
+    assert float(finished.loc["preset", "critical_q_over_p_error"]) == pytest.approx(0.09)
+    markdown = (tmp_path / "tradeoff.md").read_text()
+    assert "1 of the 4 runs did not finish" in markdown
+    assert f"| S2 | dt | 0.001 | 1 |  |  |  | did not finish: compress: exit status 1: {FAILURE} |" in markdown
+    png = tmp_path / "pareto.png"
+    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "50", "--output", str(png)])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_pareto_figure_leaves_out_the_runs_that_did_not_finish(tmp_path):
+    reference_and_variants(tmp_path)
+    table = pd.read_csv(tmp_path / "tradeoff.csv", comment="#")
+    figure = pareto_figure.pareto_figure(table)
+    assert "did not finish" not in figure.axes[0].get_title()
+    drawn = sum(len(line.get_xdata()) for line in figure.axes[0].lines)
+    table.loc[table.knob == "dt", "finished"] = "no"
+    table.loc[table.knob == "dt", ["wall_s", "critical_q_over_p_error"]] = np.nan
+    figure = pareto_figure.pareto_figure(table)
+    assert figure.axes[0].get_title().endswith("1 run did not finish, not drawn")
+    assert sum(len(line.get_xdata()) for line in figure.axes[0].lines) == drawn - 1
+
+
+def test_a_failed_reference_leaves_the_errors_empty_and_says_so(tmp_path):
+    table = build_table(
+        tmp_path,
+        run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30),
+        failed_run_arguments(tmp_path, "r2", "S2", "reference", "", 2, stage="shear", reason="killed"),
+        run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1, 0.32))
+    assert list(table.finished) == ["yes", "no", "yes"]
+    assert (table.critical_q_over_p_error == "").all() and float(table.critical_q_over_p[2]) == pytest.approx(0.32)
+    markdown = (tmp_path / "tradeoff.md").read_text()
+    assert "S2: no errors: 1 of its 2 reference runs finished" in markdown
+    png = tmp_path / "pareto.png"
+    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "50", "--output", str(png)])
+    assert png.is_file()
+
+
+def test_the_rule_passes_statuses_and_costs_from_its_input_and_the_data_files_from_its_params(tmp_path):
+    from types import SimpleNamespace
+    runs = [run_arguments(tmp_path, "r1", "S2", "reference", "", 1, 0.30),
+            run_arguments(tmp_path, "r2", "S2", "reference", "", 2, 0.32),
+            failed_run_arguments(tmp_path, "dt", "S2", "dt", "0.001", 1)]
+    for run in runs[:2]:  # the finished runs' statuses, as tradeoff_stage.py writes them
+        run[5] = run[7].parent / "analyze.status"
+        run[5].write_text('{"finished": true, "stage": "analyze"}\n')
+    column = lambda index: [str(run[index]) for run in runs]  # noqa: E731
+    rule = SimpleNamespace(
+        input=SimpleNamespace(status=column(5), compress_cost=column(10), shear_cost=column(11)),
+        params=SimpleNamespace(rows=[run[1:5] for run in runs], series=column(6), snapshots=column(7),
+                               shear=column(8), packing=column(9), study="t", critical_fraction=0.75),
+        output=SimpleNamespace(csv=str(tmp_path / "tradeoff.csv"), markdown=str(tmp_path / "tradeoff.md")))
+    tradeoff_table.main([str(argument) for argument in tradeoff_table.from_snakemake(rule)])
+    table = pd.read_csv(tmp_path / "tradeoff.csv", comment="#", keep_default_na=False)
+    assert list(table.finished) == ["yes", "yes", "no"] and float(table.wall_s[0]) == 4
+
+
+def stage(tmp_path, name, script, *after):
+    """Runs tradeoff_stage.py's main on a shell script; returns the status it wrote and the log."""
+    status, log = tmp_path / f"{name}.status", tmp_path / f"{name}.log"
+    arguments = ["--stage", name, "--status", str(status), "--log", str(log)]
+    for path in after:
+        arguments += ["--after", str(path)]
+    tradeoff_stage.main(arguments + ["--", "/bin/sh", "-c", script])
+    return json.loads(status.read_text()), log.read_text()
+
+
+def test_a_stage_records_its_failure_and_the_last_line_of_its_log(tmp_path):
+    status, log = stage(tmp_path, "compress", "echo step 1; echo 'polyshear: error: no equilibrium' >&2; exit 3")
+    assert status == {"finished": False, "stage": "compress", "exit_status": 3,
+                      "reason": "polyshear: error: no equilibrium"}
+    assert log == "step 1\npolyshear: error: no equilibrium\n"
+    assert stage(tmp_path, "killed", "kill -9 $$")[0]["exit_status"] == -9
+    # a command-line error's reason is the error, not the parser's trailer after it
+    status, _ = stage(tmp_path, "flags", "echo '--input: File does not exist: x.h5'; "
+                                         "echo 'Run with --help for more information.'; exit 105")
+    assert status["reason"] == "--input: File does not exist: x.h5"
+
+
+def test_a_command_that_cannot_start_stops_the_stage(tmp_path):
+    with pytest.raises(SystemExit, match="cannot run build/no-such-program"):
+        tradeoff_stage.main(["--stage", "compress", "--status", str(tmp_path / "s"), "--log", str(tmp_path / "l"),
+                             "--", "build/no-such-program", "compress"])
+    assert not (tmp_path / "s").exists()
+
+
+def test_a_stage_after_an_unfinished_one_does_not_run_and_passes_its_status_on(tmp_path):
+    failed, _ = stage(tmp_path, "compress", "echo 'polyshear: error: boom' >&2; exit 1")
+    marker = tmp_path / "ran"
+    status, log = stage(tmp_path, "shear", f"touch {marker}", tmp_path / "compress.status")
+    assert status == failed and not marker.exists()
+    assert log == "not run: compress did not finish: polyshear: error: boom\n"
+    finished, _ = stage(tmp_path, "series", "true")
+    assert finished == {"finished": True, "stage": "series"}
+    status, _ = stage(tmp_path, "analyze", f"touch {marker}", tmp_path / "series.status", tmp_path / "shear.status")
+    assert status == failed and not marker.exists()  # the first unfinished one's status
+    ran, _ = stage(tmp_path, "again", f"touch {marker}", tmp_path / "series.status")
+    assert ran == {"finished": True, "stage": "again"} and marker.exists()
+
+
+def test_the_trade_studys_stages_record_failures_and_the_studys_own_do_not():
+    result = run_snakemake("-n", "-p", "--forceall", "--configfile", "config/smoke.yaml", "--config",
+                           "study=pytest-stages", "--", "results/pytest-stages/tradeoff/tradeoff.csv",
+                           "results/pytest-stages/S2/shear.h5")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    runs = [line for line in lines if "build/polyshear compress " in line or "build/polyshear shear " in line
+            or "build/polyshear export " in line or "build/polyshear analyze " in line]
+    tradeoff = [line for line in runs if "/tradeoff/" in line]
+    own = [line for line in runs if "/tradeoff/" not in line]
+    assert len(tradeoff) >= 4 * 4 and len(own) == 2
+    assert all(line.startswith(f"{sys.executable} ") and "tradeoff_stage.py --stage " in line for line in tradeoff)
+    assert all("tradeoff_stage.py" not in line for line in own)
+    table = lines[lines.index(next(line for line in lines if line.startswith("rule tradeoff_table:"))) + 1]
+    assert "analyze.status" in table and "series.csv" not in table
 
 
 def resolved_presets(config):

@@ -1,7 +1,8 @@
 # The speed/accuracy trade study (docs/tradeoff.md): small S1 and S2 samples prepared and
 # sheared at each value of each knob, one knob at a time around the study's physics,
 # against a reference at the most accurate settings over several seeds. The runs reuse
-# the protocol's rules and flag builders; only their settings and paths differ.
+# the protocol's deposit rule and flag builders; their stages are rules of their own,
+# which record a failure instead of stopping the workflow (below).
 import re
 
 from tradeoff_runs import TradeoffRuns
@@ -32,9 +33,29 @@ use rule deposit as tradeoff_deposit with:
         f"{BENCHMARKS}/tradeoff/{{sample}}/deposit-N{{particles}}-seed{{seed}}.tsv"
 
 
+# A run that fails under a setting is a result of the trade study, not a reason to
+# lose the others: each stage of a run (compress, shear, the series export, analyze)
+# runs through tradeoff_stage.py, which records the program's exit status and the last
+# line of its log in the stage's status file (its one declared output) and exits 0; a
+# stage after an unfinished one does not run and passes that status on, so that a
+# run's analyze.status says whether it finished and, if not, why. The data files
+# (compress.h5, shear.h5, series.csv, snapshots.csv, ...) are written beside the
+# statuses, undeclared: they exist only where the stage finished. To retry a failed
+# run, delete its status files (or --forcerun the stage). The study's own stages
+# (protocol.smk) still stop the workflow when they fail.
+TRADEOFF_STAGE = (
+    f"{shlex.quote(sys.executable)} {shlex.quote(str(Path(workflow.basedir) / 'workflow' / 'scripts' / 'tradeoff_stage.py'))}"
+)
+
+
+def tradeoff_path(name):
+    """A file of a trade-study run, for the rules' params (undeclared: see above)."""
+    return lambda wildcards: f"{TRADEOFF_RUN}/{name}".format(**wildcards)
+
+
 # one thread per run: the runs are small, so they run side by side instead, and every
 # run's cost is measured on the same footing
-use rule compress as tradeoff_compress with:
+rule tradeoff_compress:
     input:
         **PROGRAM_INPUTS,
         packing=lambda wildcards: (
@@ -42,72 +63,103 @@ use rule compress as tradeoff_compress with:
             f"-seed{wildcards.seed}.h5"
         ),
     output:
-        f"{TRADEOFF_RUN}/compress.h5",
+        status=f"{TRADEOFF_RUN}/compress.status",
     params:
         program=POLYSHEAR,
         flags=lambda wildcards: compress_flags(wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run)),
+        packing=tradeoff_path("compress.h5"),
     log:
         f"{TRADEOFF_LOG}/compress.log",
     benchmark:
         f"{TRADEOFF_BENCHMARK}/compress.tsv"
     threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        f"{TRADEOFF_STAGE} --stage compress --status {{output.status}} --log {{log}} -- "
+        "{params.program} compress -i {input.packing} -o {params.packing} {params.flags} --threads {threads}"
 
 
-use rule shear as tradeoff_shear with:
+rule tradeoff_shear:
     input:
         **PROGRAM_INPUTS,
-        packing=f"{TRADEOFF_RUN}/compress.h5",
+        compress=f"{TRADEOFF_RUN}/compress.status",
     output:
-        f"{TRADEOFF_RUN}/shear.h5",
+        status=f"{TRADEOFF_RUN}/shear.status",
     params:
         program=POLYSHEAR,
         flags=lambda wildcards: shear_flags(
             wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run), TRADEOFF.shear(wildcards.sample, wildcards.run)
         ),
+        packing=tradeoff_path("compress.h5"),
+        shear=tradeoff_path("shear.h5"),
     log:
         f"{TRADEOFF_LOG}/shear.log",
     benchmark:
         f"{TRADEOFF_BENCHMARK}/shear.tsv"
     threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        f"{TRADEOFF_STAGE} --stage shear --status {{output.status}} --log {{log}} --after {{input.compress}} -- "
+        "{params.program} shear -i {params.packing} -o {params.shear} {params.flags} --threads {threads}"
 
 
-use rule series_table as tradeoff_series with:
+rule tradeoff_series:
     input:
         **PROGRAM_INPUTS,
-        shear=f"{TRADEOFF_RUN}/shear.h5",
+        shear=f"{TRADEOFF_RUN}/shear.status",
     output:
-        f"{TRADEOFF_RUN}/series.csv",
+        status=f"{TRADEOFF_RUN}/series.status",
     params:
         program=POLYSHEAR,
+        shear=tradeoff_path("shear.h5"),
+        series=tradeoff_path("series.csv"),
     log:
         f"{TRADEOFF_LOG}/series.log",
     benchmark:
         f"{TRADEOFF_BENCHMARK}/series.tsv"
+    threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        f"{TRADEOFF_STAGE} --stage series --status {{output.status}} --log {{log}} --after {{input.shear}} -- "
+        "{params.program} export {params.shear} --series {params.series}"
 
 
-use rule analyze as tradeoff_analyze with:
+# after the series too, so that analyze.status is the run's last word
+rule tradeoff_analyze:
     input:
         **PROGRAM_INPUTS,
-        shear=f"{TRADEOFF_RUN}/shear.h5",
+        shear=f"{TRADEOFF_RUN}/shear.status",
+        series=f"{TRADEOFF_RUN}/series.status",
     output:
-        snapshots=f"{TRADEOFF_RUN}/snapshots.csv",
-        angular=f"{TRADEOFF_RUN}/angular.csv",
-        pdf=f"{TRADEOFF_RUN}/force_pdf.csv",
-        connectivity=f"{TRADEOFF_RUN}/connectivity.csv",
+        status=f"{TRADEOFF_RUN}/analyze.status",
     params:
         program=POLYSHEAR,
+        shear=tradeoff_path("shear.h5"),
+        snapshots=tradeoff_path("snapshots.csv"),
+        angular=tradeoff_path("angular.csv"),
+        pdf=tradeoff_path("force_pdf.csv"),
+        connectivity=tradeoff_path("connectivity.csv"),
     log:
         f"{TRADEOFF_LOG}/analyze.log",
     benchmark:
         f"{TRADEOFF_BENCHMARK}/analyze.tsv"
+    threads: 1
+    conda:
+        "../envs/polyshear.yaml"
+    shell:
+        f"{TRADEOFF_STAGE} --stage analyze --status {{output.status}} --log {{log}}"
+        " --after {input.shear} --after {input.series} -- "
+        "{params.program} analyze {params.shear} --snapshots {params.snapshots}"
+        " --angular {params.angular} --pdf {params.pdf} --connectivity {params.connectivity}"
 
 
+# a run's files are read only where its analyze.status says it finished
 rule tradeoff_table:
     input:
-        series=TRADEOFF.files(f"{TRADEOFF_RUN}/series.csv"),
-        snapshots=TRADEOFF.files(f"{TRADEOFF_RUN}/snapshots.csv"),
-        shear=TRADEOFF.files(f"{TRADEOFF_RUN}/shear.h5"),
-        packing=TRADEOFF.files(f"{TRADEOFF_RUN}/compress.h5"),
+        status=TRADEOFF.files(f"{TRADEOFF_RUN}/analyze.status"),
         compress_cost=TRADEOFF.files(f"{TRADEOFF_BENCHMARK}/compress.tsv"),
         shear_cost=TRADEOFF.files(f"{TRADEOFF_BENCHMARK}/shear.tsv"),
     output:
@@ -115,6 +167,10 @@ rule tradeoff_table:
         markdown=f"{TRADEOFF_DIR}/tradeoff.md",
     params:
         rows=TRADEOFF.identities(),
+        series=TRADEOFF.files(f"{TRADEOFF_RUN}/series.csv"),
+        snapshots=TRADEOFF.files(f"{TRADEOFF_RUN}/snapshots.csv"),
+        shear=TRADEOFF.files(f"{TRADEOFF_RUN}/shear.h5"),
+        packing=TRADEOFF.files(f"{TRADEOFF_RUN}/compress.h5"),
         study=STUDY,
         # critical state: the mean over the rows with eps_q >= this fraction of the run's largest eps_q
         critical_fraction=0.75,

@@ -3,7 +3,8 @@ error of the critical-state q/p, one panel per sample, one curve per knob throug
 values (each the mean over its seeds, in the order of the values), the default
 settings they vary and the presets marked, and the reference's spread over seeds
 shaded (errors below it cannot be told from seed noise). Input: the table of
-tradeoff_table.py."""
+tradeoff_table.py. Runs that did not finish (finished = no) are left out; each panel's
+title counts them, and a sample none of whose runs finished gets a panel that says so."""
 import argparse
 import sys
 from pathlib import Path
@@ -31,8 +32,22 @@ def knob_curve(rows):
     return list(grouped.index), grouped["wall_s"].to_numpy(), grouped["abs_error"].to_numpy()
 
 
-def sample_panel(axes, sample, rows, colors):
-    """colors: {knob: colour}, the same in every panel."""
+def finished_rows(table):
+    """The rows of the runs that finished (every row of a table from before `finished`)."""
+    if "finished" not in table.columns:
+        return table
+    return table[table["finished"].astype(str) == "yes"]
+
+
+def sample_panel(axes, sample, rows, colors, unfinished=0):
+    """colors: {knob: colour}, the same in every panel; rows: the sample's finished runs;
+    unfinished: how many of its runs did not finish."""
+    left_out = f"; {unfinished} run{'s' if unfinished != 1 else ''} did not finish, not drawn" if unfinished else ""
+    if rows.empty or rows[ERROR].isna().all():
+        why = "no run finished" if rows.empty else "no errors (fewer than 2 reference runs finished)"
+        axes.text(0.5, 0.5, why, ha="center", va="center", transform=axes.transAxes)
+        axes.set_title(f"{sample}{left_out}", fontsize=9)
+        return
     noise = float(rows[NOISE].iloc[0])
     axes.axhspan(0, noise, color="0.9", label="reference spread over seeds")
     for knob, knob_rows in rows[~rows["knob"].isin(SPECIAL)].groupby("knob"):
@@ -53,7 +68,7 @@ def sample_panel(axes, sample, rows, colors):
     axes.set_xscale("log")
     axes.set_xlabel("cost: wall s of compression + shear")
     axes.set_ylabel(r"|error| of critical-state $q/p$")
-    axes.set_title(f"{sample} (stars: presets)", fontsize=9)
+    axes.set_title(f"{sample} (stars: presets){left_out}", fontsize=9)
     axes.legend(fontsize=6)
 
 
@@ -62,8 +77,11 @@ def pareto_figure(table):
     knobs = sorted(set(table["knob"]) - set(SPECIAL))
     colors = {knob: f"C{index}" for index, knob in enumerate(knobs)}
     figure, panels = plt.subplots(1, len(samples), figsize=(4.8 * len(samples), 3.8), squeeze=False)
+    finished = finished_rows(table)
     for axes, sample in zip(panels[0], samples):
-        sample_panel(axes, sample, table[table["sample"] == sample], colors)
+        mine = table["sample"] == sample
+        sample_panel(axes, sample, finished[finished["sample"] == sample], colors,
+                     unfinished=int(mine.sum()) - int((finished["sample"] == sample).sum()))
     figure.tight_layout()
     return figure
 

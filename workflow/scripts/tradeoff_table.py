@@ -1,18 +1,27 @@
 """The speed/accuracy trade study's table (docs/tradeoff.md): one row per run, its cost and
 its metrics, and each metric's error against the mean of the reference runs.
 
-Inputs, per run (`--run SAMPLE KNOB VALUE SEED SERIES SNAPSHOTS SHEAR_H5 COMPRESS_H5
-COMPRESS_TSV SHEAR_TSV`, repeatable): the series table of `polyshear export --series`,
-the snapshot table of `polyshear analyze`, the shear file (its last snapshot's contact
-gaps and particle sizes), the compressed packing (/stage@steps) and the Snakemake
-benchmarks of the compression and of the shear. KNOB `reference` marks the reference
-runs (one per seed, at least two per sample); every other row is measured against the
-mean of its sample's reference rows.
+Inputs, per run (`--run SAMPLE KNOB VALUE SEED STATUS SERIES SNAPSHOTS SHEAR_H5
+COMPRESS_H5 COMPRESS_TSV SHEAR_TSV`, repeatable): the run's status (the last stage's
+status file of tradeoff_stage.py, or `-` for a run known to have finished), the series
+table of `polyshear export --series`, the snapshot table of `polyshear analyze`, the
+shear file (its last snapshot's contact gaps and particle sizes), the compressed
+packing (/stage@steps) and the Snakemake benchmarks of the compression and of the
+shear. KNOB `reference` marks the reference runs (one per seed, at least two per
+sample); every other row is measured against the mean of its sample's finished
+reference rows.
+
+A run whose status says it did not finish is a row with finished = no, its reason
+(the stage, the program's exit status, the last line of its log) and empty cost,
+metrics and errors; its files are not read. It takes no part in the reference mean
+and spread; where fewer than two of a sample's reference runs finished, that sample's
+errors are left empty (and the Markdown says so) rather than the table not written.
 
 Definitions: DEFINITIONS below (also written into the Markdown table)."""
 import argparse
 import csv
 import io
+import math
 import sys
 from pathlib import Path
 
@@ -23,6 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from outputs import (csv_comment, open_polyshear_h5, provenance_of_csv, provenance_of_h5, run,  # noqa: E402
                      snapshot_index, write_text)
 from reproduction_table import DEFAULT_CRITICAL_FRACTION, critical_state, read_numeric  # noqa: E402
+from tradeoff_stage import read_status  # noqa: E402
 
 SERIES = ["step", "epsq", "epsp", "p", "q_over_p", "z", "sweeps", "sxx", "syy", "szz", "wall_sxx", "wall_syy",
           "wall_szz"]
@@ -43,7 +53,11 @@ DEFINITIONS = """\
                   mean_overlap_over_d (mean over the points), max_overlap_over_d.
   stress_mismatch the mean over the critical state of max_i |s_ii - wall_s_ii| / p:
                   how far the internal stress is from the walls' (i = x, y, z).
-  error           metric - the mean of the sample's reference runs; noise: the
+  finished        yes when every stage of the run (compress, shear, export, analyze)
+                  exited 0; no: `reason` names the first stage that did not, its
+                  exit status and the last line of its log, and the row's cost,
+                  metrics and errors are empty.
+  error           metric - the mean of the sample's finished reference runs; noise: the
                   sample standard deviation of the metric over the reference runs;
                   below_noise: |error| <= noise (the error cannot be told from the
                   spread over seeds)."""
@@ -117,35 +131,56 @@ def measure_cost(compress_s, shear_s, particles, compress_steps, series):
                 median_sweeps=float(series["sweeps"].median()))
 
 
+def unfinished_row(sample, knob, value, seed, status):
+    """The row of a run that did not finish: who, why, and nothing measured."""
+    reason = f"{status['stage']}: exit status {status.get('exit_status', '?')}: {status.get('reason', '')}"
+    return dict(sample=sample, knob=knob, value=value, seed=seed, finished=False, reason=reason,
+                **{name: None for name in COST + METRICS})
+
+
 def add_errors(rows):
-    """Each row's error of each metric against its sample's reference mean, the
-    reference's spread over seeds and whether the error lies within it."""
+    """Each finished row's error of each metric against its sample's reference mean
+    (over the finished reference runs), the reference's spread over seeds and whether
+    the error lies within it. Returns {sample: why its errors are empty} for the
+    samples with fewer than two finished reference runs."""
+    empty = {}
     for sample in sorted({row["sample"] for row in rows}):
         references = [row for row in rows if row["sample"] == sample and row["knob"] == REFERENCE]
         if len(references) < 2:
             raise SystemExit(f"error: sample {sample}: {len(references)} reference run(s); at least 2 (seeds) "
                              "are needed to tell an error from the spread over seeds")
+        finished = [row for row in references if row["finished"]]
+        if len(finished) < 2:
+            empty[sample] = (f"{len(finished)} of its {len(references)} reference runs finished; at least 2 are "
+                             "needed for the errors")
         for metric in METRICS:
-            values = np.array([row[metric] for row in references])
-            mean, noise = float(values.mean()), float(values.std(ddof=1))
+            if sample not in empty:
+                values = np.array([row[metric] for row in finished])
+                mean, noise = float(values.mean()), float(values.std(ddof=1))
             for row in rows:
-                if row["sample"] == sample:
-                    row[f"{metric}_error"] = row[metric] - mean
-                    row[f"{metric}_noise"] = noise
-                    row[f"{metric}_below_noise"] = bool(abs(row[metric] - mean) <= noise)
-    return rows
+                if row["sample"] != sample:
+                    continue
+                if sample in empty or not row["finished"]:
+                    row.update({f"{metric}_error": None, f"{metric}_noise": None, f"{metric}_below_noise": None})
+                    continue
+                row[f"{metric}_error"] = row[metric] - mean
+                row[f"{metric}_noise"] = noise
+                row[f"{metric}_below_noise"] = bool(abs(row[metric] - mean) <= noise)
+    return empty
 
 
 # ---------------------------------------------------------------------------- the table
 
 def columns():
-    names = ["sample", "knob", "value", "seed"] + COST
+    names = ["sample", "knob", "value", "seed", "finished", "reason"] + COST
     for metric in METRICS:
         names += [metric, f"{metric}_error", f"{metric}_noise", f"{metric}_below_noise"]
     return names
 
 
 def cell(value):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
@@ -162,21 +197,34 @@ def to_csv(rows, provenance):
     return csv_comment(provenance) + buffer.getvalue()
 
 
-def to_markdown(rows, study, provenance):
-    """The headline columns; the CSV holds every metric, error and noise."""
+def to_markdown(rows, study, provenance, empty_errors=None):
+    """The headline columns; the CSV holds every metric, error and noise. empty_errors:
+    {sample: why its errors are empty}, from add_errors."""
     shown = ["critical_q_over_p", "z_end", "epsp_end", "max_overlap_over_d", "stress_mismatch"]
+    unfinished = [row for row in rows if not row["finished"]]
     lines = [f"# Speed/accuracy trade study: study `{study}`", "",
              "Each metric's error is against the mean of the sample's reference runs; `~` marks an error within "
-             "the reference's spread over seeds (the sample standard deviation).", "",
-             "| sample | knob | value | seed | wall s | particle-steps/s | median sweeps | "
-             + " | ".join(f"{name} (error)" for name in shown) + " |",
-             "|---|---|---|---:|---:|---:|---:|" + "---:|" * len(shown)]
+             "the reference's spread over seeds (the sample standard deviation).", ""]
+    if unfinished:
+        lines += [f"{len(unfinished)} of the {len(rows)} runs did not finish: their rows say why, and they take no "
+                  "part in the errors or the Pareto figure.", ""]
+    for sample, why in sorted((empty_errors or {}).items()):
+        lines += [f"{sample}: no errors: {why}.", ""]
+    lines += ["| sample | knob | value | seed | wall s | particle-steps/s | median sweeps | "
+              + " | ".join(f"{name} (error)" for name in shown) + " |",
+              "|---|---|---|---:|---:|---:|---:|" + "---:|" * len(shown)]
     for row in rows:
-        metrics = [f"{row[name]:.4g} ({row[f'{name}_error']:+.3g}{' ~' if row[f'{name}_below_noise'] else ''})"
+        who = [row["sample"], row["knob"], str(row["value"]), str(row["seed"])]
+        if not row["finished"]:
+            reason = row["reason"].replace("|", "\\|")
+            lines.append("| " + " | ".join(who + ["", "", "", f"did not finish: {reason}"] + [""] * (len(shown) - 1))
+                         + " |")
+            continue
+        metrics = [f"{row[name]:.4g}" + ("" if row[f"{name}_error"] is None else
+                                         f" ({row[f'{name}_error']:+.3g}{' ~' if row[f'{name}_below_noise'] else ''})")
                    for name in shown]
-        lines.append("| " + " | ".join([row["sample"], row["knob"], str(row["value"]), str(row["seed"]),
-                                        f"{row['wall_s']:.3g}", f"{row['particle_steps_per_s']:.4g}",
-                                        f"{row['median_sweeps']:.4g}"] + metrics) + " |")
+        lines.append("| " + " | ".join(who + [f"{row['wall_s']:.3g}", f"{row['particle_steps_per_s']:.4g}",
+                                              f"{row['median_sweeps']:.4g}"] + metrics) + " |")
     lines += ["", "## Definitions", "", "```", DEFINITIONS.rstrip(), "```"]
     lines += ["", "## Provenance", ""] + [f"- {key}: `{value}`" for key, value in provenance.items()]
     return "\n".join(lines) + "\n"
@@ -185,10 +233,10 @@ def to_markdown(rows, study, provenance):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=f"{__doc__}\n\n{DEFINITIONS}",
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--run", nargs=10, action="append", default=[],
-                        metavar=("SAMPLE", "KNOB", "VALUE", "SEED", "SERIES_CSV", "SNAPSHOTS_CSV", "SHEAR_H5",
-                                 "COMPRESS_H5", "COMPRESS_TSV", "SHEAR_TSV"),
-                        help="one run of the trade study and its files; repeatable")
+    parser.add_argument("--run", nargs=11, action="append", default=[],
+                        metavar=("SAMPLE", "KNOB", "VALUE", "SEED", "STATUS", "SERIES_CSV", "SNAPSHOTS_CSV",
+                                 "SHEAR_H5", "COMPRESS_H5", "COMPRESS_TSV", "SHEAR_TSV"),
+                        help="one run of the trade study, its status (- : finished) and its files; repeatable")
     parser.add_argument("--study", required=True, help="the study's name, for the Markdown title")
     parser.add_argument("--critical-fraction", type=float, default=DEFAULT_CRITICAL_FRACTION,
                         help=f"critical state: eps_q >= F * max eps_q (default {DEFAULT_CRITICAL_FRACTION})")
@@ -200,30 +248,39 @@ def main(argv=None):
     if not args.run:
         raise SystemExit("error: no --run given")
 
-    rows, commits = [], set()
-    for sample, knob, value, seed, series_path, snapshots_path, shear_path, packing_path, compress_tsv, shear_tsv \
-            in args.run:
+    rows, commits, first = [], set(), None
+    for (sample, knob, value, seed, status_path, series_path, snapshots_path, shear_path, packing_path, compress_tsv,
+         shear_tsv) in args.run:
+        status = {"finished": True, "stage": "given"} if status_path == "-" else read_status(status_path)
+        if not status["finished"]:
+            rows.append(unfinished_row(sample, knob, value, seed, status))
+            continue
         series = read_numeric(series_path, SERIES, "series")
         snapshots = read_numeric(snapshots_path, SNAPSHOTS, "snapshots")
         gaps, diameters = read_last_snapshot(shear_path)
         cost = measure_cost(read_wall_seconds(compress_tsv), read_wall_seconds(shear_tsv), len(diameters),
                             read_compress_steps(packing_path), series)
-        rows.append(dict(sample=sample, knob=knob, value=value, seed=seed, **cost,
+        rows.append(dict(sample=sample, knob=knob, value=value, seed=seed, finished=True, reason="", **cost,
                          **measure_run(series, snapshots, gaps, diameters, args.critical_fraction)))
         commits.add(provenance_of_h5(shear_path).get("git_commit", "?"))
-    add_errors(rows)
-    first = args.run[0][4]
+        first = first or series_path
+    empty_errors = add_errors(rows)
+    finished = sum(row["finished"] for row in rows)
     provenance = {"program": "workflow/scripts/tradeoff_table.py", "study": args.study,
-                  "series": f"polyshear export ({provenance_of_csv(first).get('program', '?')})",
-                  "shear files": f"git {', '.join(sorted(commits))}", "runs": str(len(rows)),
+                  "series": f"polyshear export ({provenance_of_csv(first).get('program', '?') if first else '?'})",
+                  "shear files": f"git {', '.join(sorted(commits)) or '?'}",
+                  "runs": f"{len(rows)}, {finished} finished",
                   "critical state": f"mean over eps_q >= {args.critical_fraction:g} * max eps_q",
-                  "error": "metric - mean of the sample's reference runs; noise: their sample standard deviation"}
+                  "error": "metric - mean of the sample's finished reference runs; noise: their sample standard "
+                           "deviation"}
     write_text(args.csv, to_csv(rows, provenance))
-    write_text(args.markdown, to_markdown(rows, args.study, provenance))
+    write_text(args.markdown, to_markdown(rows, args.study, provenance, empty_errors))
 
 
 def from_snakemake(rule):
-    files = zip(rule.input.series, rule.input.snapshots, rule.input.shear, rule.input.packing,
+    """Each row's status and cost benchmarks from the rule's input, its data files from
+    its params (written only by the stages that finished; see workflow/rules/tradeoff.smk)."""
+    files = zip(rule.input.status, rule.params.series, rule.params.snapshots, rule.params.shear, rule.params.packing,
                 rule.input.compress_cost, rule.input.shear_cost)
     arguments = []
     for identity, paths in zip(rule.params.rows, files):
