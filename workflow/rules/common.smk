@@ -44,6 +44,12 @@ POLYHEDRON_SAMPLES = ["S1"]
 REPLICAS = config["replicas"]
 
 
+def file_of(template):
+    """A path template's file for a job's wildcards, for params that name files the
+    rule does not declare (the trade study's data files beside its status files)."""
+    return lambda wildcards: template.format(**wildcards)
+
+
 def replica_runs(sample):
     return [sample] + [f"{sample}-r{k}" for k in range(2, REPLICAS + 1)]
 

@@ -48,11 +48,6 @@ TRADEOFF_STAGE = (
 )
 
 
-def tradeoff_path(name):
-    """A file of a trade-study run, for the rules' params (undeclared: see above)."""
-    return lambda wildcards: f"{TRADEOFF_RUN}/{name}".format(**wildcards)
-
-
 # one thread per run: the runs are small, so they run side by side instead, and every
 # run's cost is measured on the same footing
 rule tradeoff_compress:
@@ -67,7 +62,7 @@ rule tradeoff_compress:
     params:
         program=POLYSHEAR,
         flags=lambda wildcards: compress_flags(wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run)),
-        packing=tradeoff_path("compress.h5"),
+        packing=file_of(f"{TRADEOFF_RUN}/compress.h5"),
     log:
         f"{TRADEOFF_LOG}/compress.log",
     benchmark:
@@ -91,8 +86,8 @@ rule tradeoff_shear:
         flags=lambda wildcards: shear_flags(
             wildcards, TRADEOFF.physics(wildcards.sample, wildcards.run), TRADEOFF.shear(wildcards.sample, wildcards.run)
         ),
-        packing=tradeoff_path("compress.h5"),
-        shear=tradeoff_path("shear.h5"),
+        packing=file_of(f"{TRADEOFF_RUN}/compress.h5"),
+        shear=file_of(f"{TRADEOFF_RUN}/shear.h5"),
     log:
         f"{TRADEOFF_LOG}/shear.log",
     benchmark:
@@ -113,8 +108,8 @@ rule tradeoff_series:
         status=f"{TRADEOFF_RUN}/series.status",
     params:
         program=POLYSHEAR,
-        shear=tradeoff_path("shear.h5"),
-        series=tradeoff_path("series.csv"),
+        shear=file_of(f"{TRADEOFF_RUN}/shear.h5"),
+        series=file_of(f"{TRADEOFF_RUN}/series.csv"),
     log:
         f"{TRADEOFF_LOG}/series.log",
     benchmark:
@@ -137,11 +132,11 @@ rule tradeoff_analyze:
         status=f"{TRADEOFF_RUN}/analyze.status",
     params:
         program=POLYSHEAR,
-        shear=tradeoff_path("shear.h5"),
-        snapshots=tradeoff_path("snapshots.csv"),
-        angular=tradeoff_path("angular.csv"),
-        pdf=tradeoff_path("force_pdf.csv"),
-        connectivity=tradeoff_path("connectivity.csv"),
+        shear=file_of(f"{TRADEOFF_RUN}/shear.h5"),
+        snapshots=file_of(f"{TRADEOFF_RUN}/snapshots.csv"),
+        angular=file_of(f"{TRADEOFF_RUN}/angular.csv"),
+        pdf=file_of(f"{TRADEOFF_RUN}/force_pdf.csv"),
+        connectivity=file_of(f"{TRADEOFF_RUN}/connectivity.csv"),
     log:
         f"{TRADEOFF_LOG}/analyze.log",
     benchmark:
