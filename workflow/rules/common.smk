@@ -44,6 +44,26 @@ POLYHEDRON_SAMPLES = ["S1"]
 REPLICAS = config["replicas"]
 
 
+# The program's command line of each stage that the study and the trade study both
+# run, from the placeholders of the files (their rules declare them differently):
+# one place, so that the two cannot drift apart.
+def compress_command(packing, output):
+    return f"{{params.program}} compress -i {packing} -o {output} {{params.flags}} --threads {{threads}}"
+
+
+def shear_command(packing, output):
+    return f"{{params.program}} shear -i {packing} -o {output} {{params.flags}} --threads {{threads}}"
+
+
+def series_command(shear, series):
+    return f"{{params.program}} export {shear} --series {series}"
+
+
+def analyze_command(shear, snapshots, angular, pdf, connectivity):
+    return (f"{{params.program}} analyze {shear} --snapshots {snapshots} --angular {angular} --pdf {pdf}"
+            f" --connectivity {connectivity}")
+
+
 def file_of(template):
     """A path template's file for a job's wildcards, for params that name files the
     rule does not declare (the trade study's data files beside its status files)."""

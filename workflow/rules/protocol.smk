@@ -38,7 +38,7 @@ rule compress:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{params.program} compress -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        compress_command("{input.packing}", "{output}") + " > {log} 2>&1"
 
 
 rule shear:
@@ -58,7 +58,7 @@ rule shear:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{params.program} shear -i {input.packing} -o {output} {params.flags} --threads {threads} > {log} 2>&1"
+        shear_command("{input.packing}", "{output}") + " > {log} 2>&1"
 
 
 rule protocol_all:
@@ -84,7 +84,7 @@ rule series_table:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{params.program} export {input.shear} --series {output} > {log} 2>&1"
+        series_command("{input.shear}", "{output}") + " > {log} 2>&1"
 
 
 rule analyze:
@@ -106,5 +106,5 @@ rule analyze:
     conda:
         "../envs/polyshear.yaml"
     shell:
-        "{params.program} analyze {input.shear} --snapshots {output.snapshots}"
-        " --angular {output.angular} --pdf {output.pdf} --connectivity {output.connectivity} > {log} 2>&1"
+        analyze_command("{input.shear}", "{output.snapshots}", "{output.angular}", "{output.pdf}",
+                        "{output.connectivity}") + " > {log} 2>&1"

@@ -72,7 +72,7 @@ rule tradeoff_compress:
         "../envs/polyshear.yaml"
     shell:
         f"{TRADEOFF_STAGE} --stage compress --status {{output.status}} --log {{log}} -- "
-        "{params.program} compress -i {input.packing} -o {params.packing} {params.flags} --threads {threads}"
+        + compress_command("{input.packing}", "{params.packing}")
 
 
 rule tradeoff_shear:
@@ -97,7 +97,7 @@ rule tradeoff_shear:
         "../envs/polyshear.yaml"
     shell:
         f"{TRADEOFF_STAGE} --stage shear --status {{output.status}} --log {{log}} --after {{input.compress}} -- "
-        "{params.program} shear -i {params.packing} -o {params.shear} {params.flags} --threads {threads}"
+        + shear_command("{params.packing}", "{params.shear}")
 
 
 rule tradeoff_series:
@@ -119,7 +119,7 @@ rule tradeoff_series:
         "../envs/polyshear.yaml"
     shell:
         f"{TRADEOFF_STAGE} --stage series --status {{output.status}} --log {{log}} --after {{input.shear}} -- "
-        "{params.program} export {params.shear} --series {params.series}"
+        + series_command("{params.shear}", "{params.series}")
 
 
 # after the series too, so that analyze.status is the run's last word
@@ -147,8 +147,8 @@ rule tradeoff_analyze:
     shell:
         f"{TRADEOFF_STAGE} --stage analyze --status {{output.status}} --log {{log}}"
         " --after {input.shear} --after {input.series} -- "
-        "{params.program} analyze {params.shear} --snapshots {params.snapshots}"
-        " --angular {params.angular} --pdf {params.pdf} --connectivity {params.connectivity}"
+        + analyze_command("{params.shear}", "{params.snapshots}", "{params.angular}", "{params.pdf}",
+                          "{params.connectivity}")
 
 
 # a run's files are read only where its analyze.status says it finished
