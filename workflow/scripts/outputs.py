@@ -8,6 +8,9 @@ from pathlib import Path
 import h5py
 import pandas as pd
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from atomic import temporary_for, write_text  # noqa: E402,F401  (write_text: every script's, from here)
+
 
 def text(value):
     """An HDF5 string attribute as str (h5py gives bytes for fixed-length strings)."""
@@ -95,24 +98,6 @@ def csv_comment(provenance):
     return "".join(f"# {key}: {value}\n" for key, value in provenance.items())
 
 
-def _temporary(path):
-    """Where path is written before it is renamed onto path. The temporaries of earlier
-    writers of path that were killed (SIGKILL leaves them) are removed first: no two
-    jobs write one output, so any such file is stale."""
-    path = Path(path)
-    for stale in path.parent.glob(f".{path.name}.tmp-*"):
-        stale.unlink(missing_ok=True)
-    return path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
-
-
-def write_text(path, text):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = _temporary(path)
-    temporary.write_text(text)
-    os.replace(temporary, path)
-
-
 def save_figure(figure, paths, provenance, dpi):
     """Saves a matplotlib figure to each path (format from the suffix), atomically,
     with the provenance in the file's metadata."""
@@ -127,7 +112,7 @@ def save_figure(figure, paths, provenance, dpi):
             metadata = {"Creator": "polyshear", "Subject": summary, "CreationDate": None}
         else:
             raise SystemExit(f"error: {path}: unsupported figure format '{suffix}' (png or pdf)")
-        temporary = _temporary(path)
+        temporary = temporary_for(path)
         figure.savefig(temporary, format=suffix, dpi=dpi, metadata=metadata)
         os.replace(temporary, path)
 

@@ -22,18 +22,17 @@ with Snakemake's own interpreter: the stage's benchmark (its cost in the table) 
 hold the program's time, not an interpreter's imports."""
 import argparse
 import json
-import os
 import subprocess
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from atomic import write_text  # noqa: E402
 
 
 def write_status(path, status):
     """Writes the status atomically (a killed writer leaves no half a status)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    temporary.write_text(json.dumps(status, sort_keys=True) + "\n")
-    os.replace(temporary, path)
+    write_text(path, json.dumps(status, sort_keys=True) + "\n")
 
 
 def read_status(path):
