@@ -264,6 +264,14 @@ def test_a_stage_records_its_failure_and_the_last_line_of_its_log(tmp_path):
     assert status["reason"] == "--input: File does not exist: x.h5"
 
 
+def test_a_stage_clears_the_temporary_a_killed_status_writer_left(tmp_path):
+    stale = tmp_path / ".shear.status.tmp-99999"
+    stale.write_text("half")
+    status, _ = stage(tmp_path, "shear", "exit 0")
+    assert status == {"finished": True, "stage": "shear"}
+    assert not stale.exists()
+
+
 def test_a_command_that_cannot_start_stops_the_stage(tmp_path):
     with pytest.raises(SystemExit, match="cannot run build/no-such-program"):
         tradeoff_stage.main(["--stage", "compress", "--status", str(tmp_path / "s"), "--log", str(tmp_path / "l"),
