@@ -25,6 +25,7 @@ struct ExtremesOptions {
   double steps_scale = 1;
   std::vector<std::string> only;
   int threads = 1;
+  std::uint64_t seed = extremes_seed;
   std::string sweep_method = "gauss_seidel";
   std::string config = "{}";
 };
@@ -103,7 +104,7 @@ std::string extremes_markdown(const std::vector<ExtremeRow>& rows, const Extreme
 }
 
 std::vector<ExtremeCase> selected_cases(const ExtremesOptions& options) {
-  std::vector<ExtremeCase> cases = extreme_cases(options.steps_scale);
+  std::vector<ExtremeCase> cases = extreme_cases(options.steps_scale, options.seed);
   if (options.only.empty()) return cases;
   for (const std::string& name : options.only)
     if (std::none_of(cases.begin(), cases.end(), [&](const ExtremeCase& c) { return c.scene == name; }))
@@ -128,7 +129,7 @@ void run_extremes(const ExtremesOptions& options, const Invocation& invocation) 
     if (!row.finished) spdlog::warn("{} {} = {}: did not finish: {}", row.scene, row.parameter, row.value, row.note);
   }
   progress.finish();
-  const Provenance provenance{invocation.command_line, options.config, extremes_seed};
+  const Provenance provenance{invocation.command_line, options.config, options.seed};
   h5::write_text_atomically(options.output, extremes_csv(rows, provenance_comment(provenance)));
   if (!options.markdown.empty()) h5::write_text_atomically(options.markdown, extremes_markdown(rows, options));
   spdlog::info("wrote {} rows to {} in {:.1f} s", rows.size(), options.output, progress.elapsed());
@@ -147,6 +148,9 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
       ->check(in_range(1e-4, 100.0))
       ->capture_default_str();
   command->add_option("--only", options->only, "run only these scenes (names of the scene column)");
+  command->add_option("--seed", options->seed,
+                      "seed of the scenes' deposits: another seed runs the same scenes on another trajectory")
+      ->capture_default_str();
   command->add_option("--threads,-j", options->threads, "threads")->check(in_range(1, 256))->capture_default_str();
   command->add_option("--sweep-method", options->sweep_method, "how the NLGS combines its sweeps (as in shear)")
       ->check(CLI::IsMember({"gauss_seidel", "nncg"}))

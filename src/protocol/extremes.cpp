@@ -70,13 +70,14 @@ ExtremeSetup confined(Packing packing, double friction, double sigma0, long step
 // The study's deposit (initial solid fraction 0.25: at the wall speed limit the
 // walls close in within a few hundred steps, the rest of the run settles); a
 // bidisperse one of 64 needs a looser start to place its large spheres.
-Packing sphere_deposit(const std::vector<SizeClass>& sizes, int particles, double initial_solid_fraction = 0.25) {
+Packing sphere_deposit(const std::vector<SizeClass>& sizes, int particles, std::uint64_t seed,
+                       double initial_solid_fraction = 0.25) {
   DepositParams params;
   params.initial_solid_fraction = initial_solid_fraction;
   params.particles = particles;
   params.sizes = sizes;
   params.density = density;
-  params.seed = extremes_seed;
+  params.seed = seed;
   params.box_sizing = DepositParams::BoxSizing::scaled;  // the table's scenes as they were measured
   return deposit_spheres(params);
 }
@@ -84,13 +85,13 @@ Packing sphere_deposit(const std::vector<SizeClass>& sizes, int particles, doubl
 // Boxes of half extents `half` (x the longest), deposited at random orientations
 // with bounding spheres apart: the loose fraction a box allows is its volume over
 // its bounding sphere's times about 0.2 (30 of them in a box).
-Packing box_deposit(const Vec3& half, int particles) {
+Packing box_deposit(const Vec3& half, int particles, std::uint64_t seed) {
   const LibraryShape shape = normalize_shape(box_polyhedron(half));
   DepositParams params;
   params.particles = particles;
   params.sizes = {{diameter, 1.0}};
   params.density = density;
-  params.seed = extremes_seed;
+  params.seed = seed;
   params.initial_solid_fraction = 0.2 * shape.volume / (std::numbers::pi / 6);
   params.target_solid_fraction = std::min(0.5, 4 * params.initial_solid_fraction);
   params.box_sizing = DepositParams::BoxSizing::scaled;
@@ -98,8 +99,8 @@ Packing box_deposit(const Vec3& half, int particles) {
 }
 
 // 30 boxes of half extents proportional to `half` (z the thinnest) compressed at sigma0.
-ExtremeSetup thin_boxes(const Vec3& half, long steps) {
-  ExtremeSetup setup = confined(box_deposit(half, 30), standard_friction, standard_sigma0, steps);
+ExtremeSetup thin_boxes(const Vec3& half, long steps, std::uint64_t seed) {
+  ExtremeSetup setup = confined(box_deposit(half, 30, seed), standard_friction, standard_sigma0, steps);
   setup.thickness = diameter * half.z() / half.norm();  // d = 2 |half|
   return setup;
 }
@@ -214,11 +215,11 @@ struct PreparedPacking {
   std::string note;
 };
 
-PreparedPacking compressed_to_equilibrium() {
+PreparedPacking compressed_to_equilibrium(std::uint64_t seed) {
   CompressionParams params;
   params.confining = standard_sigma0;
   params.laws.particle_friction = standard_friction;
-  ExtremeSetup setup = confined(sphere_deposit({{diameter, 1.0}}, 64), standard_friction, standard_sigma0, 0);
+  ExtremeSetup setup = confined(sphere_deposit({{diameter, 1.0}}, 64, seed), standard_friction, standard_sigma0, 0);
   MoreauJean stepper(setup.packing.scene, setup.options);
   CompressionState state;
   constexpr long most_steps = 20000;
@@ -240,40 +241,40 @@ ExtremeSetup time_step_case(const PreparedPacking& prepared, double time_step, l
   return setup;
 }
 
-std::vector<ExtremeCase> sphere_cases(double scale) {
+std::vector<ExtremeCase> sphere_cases(double scale, std::uint64_t seed) {
   std::vector<ExtremeCase> cases;
   const long steps = scaled(1200, scale);
   for (double mu : {0.0, 0.5, 10.0})
     cases.push_back({"friction", "mu", mu, [=] {
-                       return confined(sphere_deposit({{diameter, 1.0}}, 64), mu, standard_sigma0, steps);
+                       return confined(sphere_deposit({{diameter, 1.0}}, 64, seed), mu, standard_sigma0, steps);
                      }});
   for (double ratio : {3.0, 10.0})
     cases.push_back({"size_ratio", "d_max/d_min", ratio, [=] {
-                       return confined(sphere_deposit({{diameter, 0.5}, {diameter / ratio, 0.5}}, 64, 0.15),
+                       return confined(sphere_deposit({{diameter, 0.5}, {diameter / ratio, 0.5}}, 64, seed, 0.15),
                                        standard_friction, standard_sigma0, steps);
                      }});
   for (double sigma0 : {1e2, 1e3, 1e4, 1e5, 1e6, 1e7})
     cases.push_back({"confinement", "sigma0_Pa", sigma0, [=] {
-                       return confined(sphere_deposit({{diameter, 1.0}}, 64), standard_friction, sigma0, steps);
+                       return confined(sphere_deposit({{diameter, 1.0}}, 64, seed), standard_friction, sigma0, steps);
                      }});
   // the sweep's cases share one preparation, made when the first of them runs
   auto prepared = std::make_shared<std::optional<PreparedPacking>>();
   const long time_step_steps = scaled(200, scale);
   for (double dt : {1e-6, 1e-5, 1e-4, 1e-3, 1e-2})
     cases.push_back({"time_step", "dt_s", dt, [=] {
-                       if (!prepared->has_value()) *prepared = compressed_to_equilibrium();
+                       if (!prepared->has_value()) *prepared = compressed_to_equilibrium(seed);
                        return time_step_case(**prepared, dt, time_step_steps);
                      }});
   return cases;
 }
 
-std::vector<ExtremeCase> shape_and_order_cases(double scale) {
+std::vector<ExtremeCase> shape_and_order_cases(double scale, std::uint64_t seed) {
   const long compress = scaled(2000, scale);
   const long ordered = scaled(300, scale);
   const long rest = scaled(1e5, scale);
   return {
-      {"flat", "aspect", 10, [=] { return thin_boxes(Vec3(1, 1, 0.1), compress); }},
-      {"needle", "aspect", 10, [=] { return thin_boxes(Vec3(1, 0.1, 0.1), compress); }},
+      {"flat", "aspect", 10, [=] { return thin_boxes(Vec3(1, 1, 0.1), compress, seed); }},
+      {"needle", "aspect", 10, [=] { return thin_boxes(Vec3(1, 0.1, 0.1), compress, seed); }},
       {"simple_cubic", "sigma0_Pa", standard_sigma0, [=] { return simple_cubic(ordered); }},
       {"fcc", "sigma0_Pa", standard_sigma0, [=] { return fcc(ordered); }},
       {"cube_stack", "sigma0_Pa", standard_sigma0, [=] { return cube_stack(ordered); }},
@@ -388,10 +389,10 @@ void run_and_measure(ExtremeSetup& setup, ExtremeRow& row) {
 
 }  // namespace
 
-std::vector<ExtremeCase> extreme_cases(double steps_scale) {
+std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed) {
   if (!(steps_scale > 0)) throw std::invalid_argument("extremes: the steps scale must be > 0");
-  std::vector<ExtremeCase> cases = sphere_cases(steps_scale);
-  for (ExtremeCase& extreme : shape_and_order_cases(steps_scale)) cases.push_back(std::move(extreme));
+  std::vector<ExtremeCase> cases = sphere_cases(steps_scale, seed);
+  for (ExtremeCase& extreme : shape_and_order_cases(steps_scale, seed)) cases.push_back(std::move(extreme));
   return cases;
 }
 

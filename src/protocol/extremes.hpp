@@ -47,7 +47,7 @@
 
 namespace polyshear {
 
-// Seed of every deposit of the table (the ordered scenes need none).
+// Seed of every deposit of the table by default (the ordered scenes need none).
 inline constexpr std::uint64_t extremes_seed = 2009;
 
 // What a case builds: the packing, how it is stepped, for how long, under what.
@@ -87,8 +87,10 @@ struct ExtremeRow {
 };
 
 // Every case of the table, step counts multiplied by steps_scale (> 0; each case
-// keeps at least 8 steps).
-std::vector<ExtremeCase> extreme_cases(double steps_scale);
+// keeps at least 8 steps), its deposits drawn with `seed`. A compaction is chaotic:
+// another seed is another trajectory of the same scene, which says whether a row's
+// measure belongs to the scene or to one run of it (docs/extremes.md, item 2).
+std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed = extremes_seed);
 
 // Builds and runs one case, its NLGS combining the sweeps by `method`. A failure of
 // the scene (non-finite state, an exception from the engine) is recorded in the row,

@@ -39,3 +39,15 @@ def test_the_sweep_method_is_a_flag_and_recorded(polyshear, tmp_path):
     refused = polyshear("extremes", "--sweep-method", "sor", "-o", tmp_path / "y.csv", check=False)
     assert refused.returncode != 0 and "sweep-method" in refused.stderr
     assert not (tmp_path / "y.csv").exists()
+
+
+def test_the_seed_is_a_flag_and_recorded(polyshear, tmp_path):
+    rows = {}
+    for seed in (2009, 7):
+        polyshear("extremes", "--only", "needle", "--steps-scale", 0.01, "--seed", seed, "-o", tmp_path / f"{seed}.csv")
+        assert provenance_of_csv(tmp_path / f"{seed}.csv")["seed"] == str(seed)
+        rows[seed] = pd.read_csv(tmp_path / f"{seed}.csv", comment="#").iloc[0]
+    # another deposit: the same scene, its measures those of another trajectory
+    assert rows[7].max_overlap_over_d != rows[2009].max_overlap_over_d
+    default = polyshear("extremes", "--only", "needle", "--steps-scale", 0.01, "-o", tmp_path / "default.csv")
+    assert provenance_of_csv(tmp_path / "default.csv")["seed"] == "2009"

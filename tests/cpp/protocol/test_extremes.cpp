@@ -81,7 +81,9 @@ TEST(Extremes, TowerOfCubesRestsOnItsFloor) {
 // quarter of the thickness (each by (1 - theta) h u at most). Before the projection
 // and the crossing guards, the needles sank 0.3-0.9 of their thickness into each
 // other and never came out (without the guards alone: 0.6). The table's own steps:
-// the compaction's last impacts come late (step ~900 of 2000).
+// the compaction's last impacts come late (step ~900 of 2000). This holds on the
+// table's deposit only: with most other seeds plates still pass through each other
+// or settle deeper, so this test guards one trajectory (docs/extremes.md, item 2).
 TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
   for (const char* scene : {"flat", "needle"}) {
     ExtremeCase extreme;
@@ -95,6 +97,25 @@ TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
     EXPECT_LT(row.settled_overlap_over_d / thickness_over_d, 0.04);
     EXPECT_LT(row.max_overlap_over_d / thickness_over_d, 0.25);
   }
+}
+
+// The seed draws the deposits, so another seed is another trajectory of the same
+// scene; the default is the table's (extremes_seed), and the same seed builds the
+// same bodies to the bit.
+TEST(Extremes, TheSeedDrawsTheDepositsAndOnlyThem) {
+  auto positions = [](std::uint64_t seed, const std::string& scene) {
+    for (const ExtremeCase& extreme : extreme_cases(tiny_scale, seed))
+      if (extreme.scene == scene) return extreme.build().packing.scene.state.position;
+    throw std::logic_error("no case " + scene);
+  };
+  for (const char* scene : {"needle", "friction"}) {
+    SCOPED_TRACE(scene);
+    EXPECT_EQ(positions(extremes_seed, scene), case_named(scene).build().packing.scene.state.position);
+    EXPECT_EQ(positions(7, scene), positions(7, scene));
+    EXPECT_NE(positions(7, scene), positions(extremes_seed, scene));
+  }
+  // the ordered scenes draw nothing
+  EXPECT_EQ(positions(7, "fcc"), positions(extremes_seed, "fcc"));
 }
 
 // The premise of check_wall_speed_limit: walls whose speed limit caps them at half
