@@ -66,6 +66,14 @@ double thickness_of(const BodyModel& model, std::size_t body) {
   return INFINITY;
 }
 
+// The projection stops once no point misses its allowance by more than this
+// fraction of it; a point beyond by less is no reason to start.
+constexpr double projection_close_enough = 0.01;
+// Rounds of detection and projection in a step at most (project_overlaps). Four
+// held the thin boxes of the extremes table best on nine deposits (docs/extremes.md,
+// item 2); more rounds did not do better there.
+constexpr int projection_rounds = 4;
+
 }  // namespace
 
 MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
@@ -82,6 +90,7 @@ MoreauJean::MoreauJean(Scene& scene, const StepOptions& options)
   for (std::size_t body = 0; body < bodies; ++body) thickness_[body] = thickness_of(scene.model, body);
   projection_shift_.assign(bodies, Vec3::Zero());
   projection_rotation_.assign(bodies, Vec3::Zero());
+  projection_moved_.assign(bodies, 0);
   // each plane's opposite: the plane whose normal is the reverse of its own
   for (std::size_t body = 0; body < bodies; ++body)
     if (scene.model.shape[body] != ShapeKind::plane)
@@ -101,6 +110,7 @@ StepReport MoreauJean::step() {
   advance_configuration(1 - options_.theta);
   prepare_bodies();
   const double alert_distance = step_alert_distance();
+  alert_distance_ = alert_distance;
   const double prepare_seconds = seconds_since(start);
 
   const Clock::time_point detection_start = Clock::now();
@@ -398,72 +408,150 @@ StepReport MoreauJean::solve() {
 // A point beyond is brought back to its allowance; any other may be closed by the
 // move, but only down to it. Projected Gauss-Seidel on P until no point misses by
 // more than a hundredth of its allowance, or 100 sweeps; a point beyond by less than
-// that is no reason to start. Friction plays no part: the
-// move is no motion, and it neither makes nor takes kinetic energy. Returns how many
-// points were beyond (0: nothing moved), and sets wall_work to sigma A (-n.dx) summed
-// over the stress-driven walls.
+// that is no reason to start. Friction plays no part: the move is no motion, and it
+// neither makes nor takes kinetic energy.
+// That linear model holds for small moves only: a thin body turned by a tenth of a
+// radian brings other features down, and a pair's deepest point may be one the
+// step's detection did not give. So the gaps are taken again where the bodies now
+// are: the pairs of every body that moved are detected anew, and their points,
+// predicted to the step's end by the same velocities, are projected again, until
+// none is beyond or `projection_rounds` rounds were made (a Gauss-Newton iteration
+// on the true gaps, as Box2D's position pass re-evaluates its separations). Returns
+// how many points were beyond at first (0: nothing moved), and sets wall_work to
+// sigma A (-n.dx) summed over the stress-driven walls.
 int MoreauJean::project_overlaps(double& wall_work) {
   wall_work = 0;
   if (!std::isfinite(options_.overlap_allowance)) return 0;
-  constexpr int most_sweeps = 100;
-  constexpr double close_enough = 0.01;  // of the allowance
-  BodyState& state = scene_.state;
-  const double lead = options_.theta * options_.time_step;
-  const std::size_t count = rows_.size();
-  projection_bound_.resize(count);
-  projection_allowance_.resize(count);
-  projection_impulse_.assign(count, 0.0);
-  int beyond = 0;
-  for (std::size_t k = 0; k < count; ++k) {
-    const ContactRow& row = rows_[k];
-    const double thinner = std::min(thickness_[std::size_t(row.body_a)], thickness_[std::size_t(row.body_b)]);
-    const double allowance = options_.overlap_allowance * thinner;
-    const double end_gap = contacts_[k].gap + lead * relative_velocity(row, state.velocity, state.angular_velocity)[0];
-    projection_allowance_[k] = allowance;
-    projection_bound_[k] = -allowance - end_gap;  // the least gap change d_k
-    beyond += projection_bound_[k] > close_enough * allowance;
-  }
+  const int beyond = projection_points_from_rows();
   if (beyond == 0) return 0;
-  auto gap_change = [&](const ContactRow& row) {
-    const auto a = std::size_t(row.body_a), b = std::size_t(row.body_b);
-    const Vec3 relative = projection_shift_[b] + projection_rotation_[b].cross(row.lever_b) - projection_shift_[a] -
-                          projection_rotation_[a].cross(row.lever_a);
-    return row.frame.col(0).dot(relative);
+  solve_projection();
+  wall_work += apply_projection();
+  for (int round = 1; round < projection_rounds && projection_points_redetected() > 0; ++round) {
+    solve_projection();
+    wall_work += apply_projection();
+  }
+  return beyond;
+}
+
+// Each point's target: the least gap change d_k that brings its predicted end gap
+// within the allowance. Returns how many points are beyond it by more than
+// projection_close_enough of the allowance.
+int MoreauJean::set_projection_targets() {
+  int beyond = 0;
+  for (ProjectionPoint& point : projection_points_) {
+    point.bound = -point.allowance - point.end_gap;
+    point.impulse = 0;
+    beyond += point.bound > projection_close_enough * point.allowance;
+  }
+  return beyond;
+}
+
+double MoreauJean::allowance_between(int body_a, int body_b) const {
+  return options_.overlap_allowance * std::min(thickness_[std::size_t(body_a)], thickness_[std::size_t(body_b)]);
+}
+
+int MoreauJean::projection_points_from_rows() {
+  const double lead = options_.theta * options_.time_step;
+  const BodyState& state = scene_.state;
+  projection_points_.resize(rows_.size());
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    const ContactRow& row = rows_[k];
+    ProjectionPoint& point = projection_points_[k];
+    point.body_a = row.body_a;
+    point.body_b = row.body_b;
+    point.normal = row.frame.col(0);
+    point.lever_a = row.lever_a;
+    point.lever_b = row.lever_b;
+    point.stiffness = row.local.delassus(0, 0);
+    point.end_gap = contacts_[k].gap + lead * relative_velocity(row, state.velocity, state.angular_velocity)[0];
+    point.allowance = allowance_between(row.body_a, row.body_b);
+  }
+  return set_projection_targets();
+}
+
+int MoreauJean::projection_points_redetected() {
+  const BodyState& state = scene_.state;
+  const NarrowPhaseInput input{scene_.model, state.position, state.orientation, alert_distance_, options_.polyhedra};
+  auto moved = [&](int body) { return projection_moved_[std::size_t(body)] != 0; };
+  projection_points_.clear();
+  ContactPoint found[max_points_per_pair];
+  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!moved(pairs[k].low) && !moved(pairs[k].high)) continue;
+    const NarrowPhase routine = routine_of(pairs[k]);
+    if (routine == nullptr) continue;
+    PairMemory memory = pair_memory_[k];  // a copy: the step's own detection keeps its cache
+    const int count = routine(input, pairs[k].low, pairs[k].high, memory, found);
+    for (int m = 0; m < count; ++m) {
+      const ContactPoint& contact = found[m];
+      const auto a = std::size_t(contact.body_a), b = std::size_t(contact.body_b);
+      ProjectionPoint point;
+      point.body_a = contact.body_a;
+      point.body_b = contact.body_b;
+      point.normal = contact.frame.col(0);
+      point.lever_a = contact.point - state.position[a];
+      point.lever_b = contact.point - state.position[b];
+      const Vec3 arm_a = point.lever_a.cross(point.normal), arm_b = point.lever_b.cross(point.normal);
+      point.stiffness = point.normal.dot((inverse_mass_[a] + inverse_mass_[b]) * point.normal) +
+                        arm_a.dot(inverse_inertia_[a] * arm_a) + arm_b.dot(inverse_inertia_[b] * arm_b);
+      const Vec3 approach = state.velocity[b] + state.angular_velocity[b].cross(point.lever_b) - state.velocity[a] -
+                            state.angular_velocity[a].cross(point.lever_a);
+      point.end_gap = contact.gap + options_.theta * options_.time_step * point.normal.dot(approach);
+      point.allowance = allowance_between(contact.body_a, contact.body_b);
+      projection_points_.push_back(point);
+    }
+  }
+  return set_projection_targets();
+}
+
+void MoreauJean::solve_projection() {
+  constexpr int most_sweeps = 100;
+  auto gap_change = [&](const ProjectionPoint& point) {
+    const auto a = std::size_t(point.body_a), b = std::size_t(point.body_b);
+    const Vec3 relative = projection_shift_[b] + projection_rotation_[b].cross(point.lever_b) - projection_shift_[a] -
+                          projection_rotation_[a].cross(point.lever_a);
+    return point.normal.dot(relative);
   };
   for (int sweep = 0; sweep < most_sweeps; ++sweep) {
     double worst_miss = 0;
-    for (std::size_t k = 0; k < count; ++k) {
-      const ContactRow& row = rows_[k];
-      const double stiffness = row.local.delassus(0, 0);
-      if (!(stiffness > 0)) continue;
-      const double miss = projection_bound_[k] - gap_change(row);
-      const double impulse = std::max(0.0, projection_impulse_[k] + miss / stiffness);
-      const double added = impulse - projection_impulse_[k];
+    for (ProjectionPoint& point : projection_points_) {
+      if (!(point.stiffness > 0)) continue;
+      const double miss = point.bound - gap_change(point);
+      const double impulse = std::max(0.0, point.impulse + miss / point.stiffness);
+      const double added = impulse - point.impulse;
       if (added == 0) continue;
-      if (miss > 0) worst_miss = std::max(worst_miss, miss / projection_allowance_[k]);
-      projection_impulse_[k] = impulse;
-      const Vec3 push = added * row.frame.col(0);
-      const auto a = std::size_t(row.body_a), b = std::size_t(row.body_b);
+      if (miss > 0) worst_miss = std::max(worst_miss, miss / point.allowance);
+      point.impulse = impulse;
+      const Vec3 push = added * point.normal;
+      const auto a = std::size_t(point.body_a), b = std::size_t(point.body_b);
       projection_shift_[b] += inverse_mass_[b] * push;
-      projection_rotation_[b] += inverse_inertia_[b] * row.lever_b.cross(push);
+      projection_rotation_[b] += inverse_inertia_[b] * point.lever_b.cross(push);
       projection_shift_[a] -= inverse_mass_[a] * push;
-      projection_rotation_[a] -= inverse_inertia_[a] * row.lever_a.cross(push);
+      projection_rotation_[a] -= inverse_inertia_[a] * point.lever_a.cross(push);
     }
-    if (worst_miss <= close_enough) break;
+    if (worst_miss <= projection_close_enough) break;
   }
+}
+
+// Moves the bodies by the solved shifts and rotations, marks which moved, and
+// returns sigma A (-n.dx) summed over the stress-driven walls.
+double MoreauJean::apply_projection() {
+  BodyState& state = scene_.state;
+  double wall_work = 0;
   for (std::size_t body = 0; body < projection_shift_.size(); ++body) {
     if (scene_.loading.drive[body] == Drive::stress)
       wall_work -= scene_.loading.drive_value[body] * wall_area(scene_, state.position, int(body)) *
                    scene_.model.normal[body].dot(projection_shift_[body]);
   }
   for (std::size_t body = 0; body < projection_shift_.size(); ++body) {
+    projection_moved_[body] = !projection_shift_[body].isZero(0) || !projection_rotation_[body].isZero(0);
     state.position[body] += projection_shift_[body];
     if (scene_.loading.drive[body] == Drive::free && !projection_rotation_[body].isZero(0))
       state.orientation[body] = rotated(state.orientation[body], projection_rotation_[body]);
     projection_shift_[body].setZero();
     projection_rotation_[body].setZero();
   }
-  return beyond;
+  return wall_work;
 }
 
 void MoreauJean::finish_step() {

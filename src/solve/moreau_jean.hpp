@@ -167,6 +167,12 @@ class MoreauJean {
   void warm_start();
   StepReport solve();
   int project_overlaps(double& wall_work);
+  int set_projection_targets();
+  double allowance_between(int body_a, int body_b) const;
+  int projection_points_from_rows();
+  int projection_points_redetected();
+  void solve_projection();
+  double apply_projection();
   void finish_step();
 
   Vec3 relative_velocity(const ContactRow& row, const std::vector<Vec3>& velocity,
@@ -182,7 +188,7 @@ class MoreauJean {
   // [lower kind][higher kind], one increment per call (the upper triangle is used)
   std::array<std::array<long, shape_kind_count>, shape_kind_count> narrow_phase_calls_{};
   BroadPhase broad_phase_;
-  double alert_distance_;
+  double alert_distance_ = 0;  // this step's
   std::vector<SolveTracePoint>* trace_ = nullptr;
 
   // per body [bodies]
@@ -210,9 +216,17 @@ class MoreauJean {
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
   // project_overlaps, per point [points]: the target of the gap change, the overlap
   // allowed, the pseudo-impulse
-  std::vector<double> projection_bound_;
-  std::vector<double> projection_allowance_;
-  std::vector<double> projection_impulse_;
+  struct ProjectionPoint {
+    int body_a = -1, body_b = -1;
+    Vec3 normal, lever_a, lever_b;
+    double stiffness = 0;  // n . (the Delassus operator) n
+    double end_gap = 0;    // predicted from the solved velocities: g_m + theta h u_n
+    double allowance = 0;  // the overlap allowed
+    double bound = 0;      // the least gap change
+    double impulse = 0;    // the pseudo-impulse
+  };
+  std::vector<ProjectionPoint> projection_points_;
+  std::vector<char> projection_moved_;  // [bodies] moved by the last projection round
 };
 
 // Deterministic 64-bit hash (FNV-1a) of the bytes of a state, for reproducibility checks.

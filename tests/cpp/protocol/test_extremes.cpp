@@ -99,6 +99,30 @@ TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
   }
 }
 
+// Other deposits of the same thin boxes (seeds 1-3): their compactions are other
+// trajectories, with impacts of their own, so the table's bound on the run is not
+// theirs; what must hold on any trajectory is that no pair passes through the other
+// (an overlap under half the thinner thickness can still be undone along the pair's
+// own normal; beyond, the separating axis may flip and push it through) and that the
+// last quarter ends at the allowance plus a step's growth. With one round of the
+// projection (no detection anew) plates passed through each other on seeds 2 and 3
+// (1.85 and 0.62 of their thickness) and needles settled at 0.05-0.08 on 1 and 3.
+TEST(Extremes, ThinBoxesOfOtherDepositsDoNotPassThroughEachOther) {
+  for (std::uint64_t seed : {1, 2, 3})
+    for (const char* scene : {"flat", "needle"}) {
+      ExtremeCase extreme;
+      for (const ExtremeCase& candidate : extreme_cases(1.0, seed))
+        if (candidate.scene == scene) extreme = candidate;
+      const ExtremeRow row = run_extreme_case(extreme);
+      SCOPED_TRACE(row.scene + " seed " + std::to_string(seed) + ": " + row.note);
+      ASSERT_TRUE(row.finished);
+      const Vec3 half = row.scene == "flat" ? Vec3(1, 1, 0.1) : Vec3(1, 0.1, 0.1);
+      const double thickness_over_d = half.z() / half.norm();
+      EXPECT_LT(row.settled_overlap_over_d / thickness_over_d, 0.04);
+      EXPECT_LT(row.max_overlap_over_d / thickness_over_d, 0.5);
+    }
+}
+
 // The seed draws the deposits, so another seed is another trajectory of the same
 // scene; the default is the table's (extremes_seed), and the same seed builds the
 // same bodies to the bit.
