@@ -214,8 +214,8 @@ class MoreauJean {
   double particle_reach_ = 0;      // 2 x the largest bounding radius of a particle
   std::vector<ContactPoint> previous_contacts_;  // last step's identities
   std::vector<Vec3> previous_impulses_;          // last step's impulses, world axes
-  // project_overlaps, per point [points]: the target of the gap change, the overlap
-  // allowed, the pseudo-impulse
+  // project_overlaps, per point of the round [points of the step's detection in the
+  // first round, of the pairs detected anew in the later ones]
   struct ProjectionPoint {
     int body_a = -1, body_b = -1;
     Vec3 normal, lever_a, lever_b;
