@@ -75,27 +75,41 @@ TEST(Extremes, TowerOfCubesRestsOnItsFloor) {
   EXPECT_LT(row.max_overlap_over_d, 2e-3);
 }
 
+// A thin-box scene of the table run on the deposit of `seed`: its overlaps over the
+// boxes' thickness (d = 2 |half|), the largest of the run and of its last quarter.
+struct ThinBoxOverlaps {
+  ExtremeRow row;
+  double run = NAN, settled = NAN;
+};
+
+ThinBoxOverlaps thin_box_overlaps(const std::string& scene, std::uint64_t seed) {
+  ExtremeCase extreme;
+  for (const ExtremeCase& candidate : extreme_cases(1.0, seed))
+    if (candidate.scene == scene) extreme = candidate;
+  ThinBoxOverlaps overlaps{run_extreme_case(extreme)};
+  const Vec3 half = scene == "flat" ? Vec3(1, 1, 0.1) : Vec3(1, 0.1, 0.1);
+  const double thickness_over_d = half.z() / half.norm();
+  overlaps.run = overlaps.row.max_overlap_over_d / thickness_over_d;
+  overlaps.settled = overlaps.row.settled_overlap_over_d / thickness_over_d;
+  return overlaps;
+}
+
 // Thin boxes compressed at sigma0 (docs/extremes.md, item 2): once the compaction's
 // impacts are over, no overlap exceeds the allowance of the position projection
 // (2 % of the thickness) by more than a step's growth, and no impact overlaps by a
 // quarter of the thickness (each by (1 - theta) h u at most). Before the projection
 // and the crossing guards, the needles sank 0.3-0.9 of their thickness into each
 // other and never came out (without the guards alone: 0.6). The table's own steps:
-// the compaction's last impacts come late (step ~900 of 2000). This holds on the
-// table's deposit only: with most other seeds plates still pass through each other
-// or settle deeper, so this test guards one trajectory (docs/extremes.md, item 2).
+// the compaction's last impacts come late (step ~900 of 2000). The run's bound is
+// this deposit's: two of nine other deposits have one impact beyond it (the test
+// below holds what must hold on any of them).
 TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
   for (const char* scene : {"flat", "needle"}) {
-    ExtremeCase extreme;
-    for (const ExtremeCase& candidate : extreme_cases(1.0))
-      if (candidate.scene == scene) extreme = candidate;
-    const ExtremeRow row = run_extreme_case(extreme);
-    SCOPED_TRACE(row.scene + " " + row.note);
-    ASSERT_TRUE(row.finished);
-    const Vec3 half = row.scene == "flat" ? Vec3(1, 1, 0.1) : Vec3(1, 0.1, 0.1);
-    const double thickness_over_d = half.z() / half.norm();  // d = 2 |half|
-    EXPECT_LT(row.settled_overlap_over_d / thickness_over_d, 0.04);
-    EXPECT_LT(row.max_overlap_over_d / thickness_over_d, 0.25);
+    const ThinBoxOverlaps overlaps = thin_box_overlaps(scene, extremes_seed);
+    SCOPED_TRACE(overlaps.row.scene + " " + overlaps.row.note);
+    ASSERT_TRUE(overlaps.row.finished);
+    EXPECT_LT(overlaps.settled, 0.04);
+    EXPECT_LT(overlaps.run, 0.25);
   }
 }
 
@@ -110,16 +124,11 @@ TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
 TEST(Extremes, ThinBoxesOfOtherDepositsDoNotPassThroughEachOther) {
   for (std::uint64_t seed : {1, 2, 3})
     for (const char* scene : {"flat", "needle"}) {
-      ExtremeCase extreme;
-      for (const ExtremeCase& candidate : extreme_cases(1.0, seed))
-        if (candidate.scene == scene) extreme = candidate;
-      const ExtremeRow row = run_extreme_case(extreme);
-      SCOPED_TRACE(row.scene + " seed " + std::to_string(seed) + ": " + row.note);
-      ASSERT_TRUE(row.finished);
-      const Vec3 half = row.scene == "flat" ? Vec3(1, 1, 0.1) : Vec3(1, 0.1, 0.1);
-      const double thickness_over_d = half.z() / half.norm();
-      EXPECT_LT(row.settled_overlap_over_d / thickness_over_d, 0.04);
-      EXPECT_LT(row.max_overlap_over_d / thickness_over_d, 0.5);
+      const ThinBoxOverlaps overlaps = thin_box_overlaps(scene, seed);
+      SCOPED_TRACE(overlaps.row.scene + " seed " + std::to_string(seed) + ": " + overlaps.row.note);
+      ASSERT_TRUE(overlaps.row.finished);
+      EXPECT_LT(overlaps.settled, 0.04);
+      EXPECT_LT(overlaps.run, 0.5);
     }
 }
 
