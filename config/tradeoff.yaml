@@ -1,6 +1,7 @@
 # The full speed/accuracy trade study (docs/tradeoff.md): every knob over its whole range,
 # one at a time around the default physics, against a reference at dt 5e-5, NLGS
-# tolerance 1e-6 on three seeds. Run just the trade study with
+# tolerance 1e-6, every run on three seeds (so that each knob's effect has a confidence
+# interval). Run just the trade study with
 #   snakemake -c2 results/tradeoff/tradeoff/tradeoff.csv --configfile config/tradeoff.yaml
 # (rule all also runs this file's main study, kept small: 200 polyhedra, 400 spheres).
 study: tradeoff
@@ -29,6 +30,7 @@ tradeoff:
   max_strain: 0.1
   series_every: 1
   seeds: [1, 2, 3]
+  knob_seeds: 3
   reference:
     dt: 5.0e-5
     tolerance: 1.0e-6

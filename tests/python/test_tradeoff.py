@@ -92,8 +92,14 @@ def failed_run_arguments(tmp_path, name, sample, knob, value, seed, stage="compr
 def build_table(tmp_path, *runs):
     arguments = [str(argument) for run in runs for argument in run]
     tradeoff_table.main(arguments + ["--study", "t", "--csv", str(tmp_path / "tradeoff.csv"),
+                                     "--effects", str(tmp_path / "effects.csv"),
                                      "--markdown", str(tmp_path / "tradeoff.md")])
     return pd.read_csv(tmp_path / "tradeoff.csv", comment="#", keep_default_na=False)
+
+
+def tables(tmp_path):
+    """The run table and the knob effects build_table wrote, as pareto_figure.py reads them."""
+    return [str(tmp_path / "tradeoff.csv"), str(tmp_path / "effects.csv")]
 
 
 def reference_and_variants(tmp_path):
@@ -165,7 +171,7 @@ def test_table_names_a_missing_column(tmp_path):
 def test_pareto_figure_writes_png_and_pdf(tmp_path):
     reference_and_variants(tmp_path)
     png, pdf = tmp_path / "pareto.png", tmp_path / "pareto.pdf"
-    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "60", "--output", str(png), "--output", str(pdf)])
+    pareto_figure.main([*tables(tmp_path), "--dpi", "60", "--output", str(png), "--output", str(pdf)])
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert pdf.read_bytes()[:5] == b"%PDF-"
 
@@ -191,19 +197,26 @@ def test_a_failed_run_is_a_row_with_its_reason_and_the_table_and_figure_are_writ
     assert "1 of the 4 runs did not finish" in markdown
     assert f"| S2 | dt | 0.001 | 1 |  |  |  | did not finish: compress: exit status 1: {FAILURE} |" in markdown
     png = tmp_path / "pareto.png"
-    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "50", "--output", str(png)])
+    pareto_figure.main([*tables(tmp_path), "--dpi", "50", "--output", str(png)])
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def read_effects(tmp_path):
+    effects = pd.read_csv(tmp_path / "effects.csv", comment="#")
+    effects["value"] = effects["value"].fillna("").astype(str)
+    return effects
 
 
 def test_the_pareto_figure_leaves_out_the_runs_that_did_not_finish(tmp_path):
     reference_and_variants(tmp_path)
-    table = pd.read_csv(tmp_path / "tradeoff.csv", comment="#")
-    figure = pareto_figure.pareto_figure(table)
+    table, effects = pd.read_csv(tmp_path / "tradeoff.csv", comment="#"), read_effects(tmp_path)
+    figure = pareto_figure.pareto_figure(table, effects)
     assert "did not finish" not in figure.axes[0].get_title()
     drawn = sum(len(line.get_xdata()) for line in figure.axes[0].lines)
     table.loc[table.knob == "dt", "finished"] = "no"
     table.loc[table.knob == "dt", ["wall_s", "critical_q_over_p_error"]] = np.nan
-    figure = pareto_figure.pareto_figure(table)
+    effects.loc[effects.knob == "dt", ["wall_s", "critical_q_over_p_effect"]] = np.nan
+    figure = pareto_figure.pareto_figure(table, effects)
     assert figure.axes[0].get_title().endswith("1 run did not finish, not drawn")
     assert sum(len(line.get_xdata()) for line in figure.axes[0].lines) == drawn - 1
 
@@ -219,7 +232,7 @@ def test_a_failed_reference_leaves_the_errors_empty_and_says_so(tmp_path):
     markdown = (tmp_path / "tradeoff.md").read_text()
     assert "S2: no errors: 1 of its 2 reference runs finished" in markdown
     png = tmp_path / "pareto.png"
-    pareto_figure.main([str(tmp_path / "tradeoff.csv"), "--dpi", "50", "--output", str(png)])
+    pareto_figure.main([*tables(tmp_path), "--dpi", "50", "--output", str(png)])
     assert png.is_file()
 
 
@@ -236,7 +249,8 @@ def test_the_rule_passes_statuses_and_costs_from_its_input_and_the_data_files_fr
         input=SimpleNamespace(status=column(5), compress_cost=column(10), shear_cost=column(11)),
         params=SimpleNamespace(rows=[run[1:5] for run in runs], series=column(6), snapshots=column(7),
                                shear=column(8), packing=column(9), study="t", critical_fraction=0.75),
-        output=SimpleNamespace(csv=str(tmp_path / "tradeoff.csv"), markdown=str(tmp_path / "tradeoff.md")))
+        output=SimpleNamespace(csv=str(tmp_path / "tradeoff.csv"), effects=str(tmp_path / "effects.csv"),
+                               markdown=str(tmp_path / "tradeoff.md")))
     tradeoff_table.main([str(argument) for argument in tradeoff_table.from_snakemake(rule)])
     table = pd.read_csv(tmp_path / "tradeoff.csv", comment="#", keep_default_na=False)
     assert list(table.finished) == ["yes", "yes", "no"] and float(table.wall_s[0]) == 4
@@ -348,6 +362,8 @@ BAD_TRADEOFF = [
     ({"tradeoff": {"particles": {"S1": 40}, "knobs": {"particles": [0.1]}}},
      "tradeoff.knobs.particles: 0.1 x tradeoff.particles.S1 = 40 gives 4 particles; at least 10"),
     ({"physics_preset": "quick"}, "physics_preset = 'quick': must be one of ['fast', 'balanced', 'accurate']"),
+    ({"tradeoff": {"seeds": [1, 2], "knob_seeds": 3}}, "tradeoff.knob_seeds: 3 is more than the 2 tradeoff.seeds"),
+    ({"tradeoff": {"knob_seeds": 0}}, "tradeoff.knob_seeds = 0: must be >= 1"),
 ]
 
 
@@ -403,4 +419,86 @@ def test_the_pareto_figure_names_a_table_without_its_finished_column(tmp_path):
     table = pd.read_csv(tmp_path / "tradeoff.csv", comment="#").drop(columns="finished")
     table.to_csv(tmp_path / "old.csv", index=False)
     with pytest.raises(SystemExit, match=r"old.csv: missing columns \['finished'\]"):
-        pareto_figure.main([str(tmp_path / "old.csv"), "--output", str(tmp_path / "pareto.png")])
+        pareto_figure.main([str(tmp_path / "old.csv"), str(tmp_path / "effects.csv"),
+                            "--output", str(tmp_path / "pareto.png")])
+
+
+def test_knob_seeds_run_every_knob_the_default_and_the_presets_on_the_first_seeds():
+    config = {"study": "t", "tradeoff": {"seeds": [4, 5, 6], "knob_seeds": 2, "particles": {"S1": 40, "S2": 80},
+                                         "knobs": {"dt": [1.0e-3], "face_points": [], "particles": [0.5],
+                                                   "tolerance": [], "max_sweeps": [], "theta": [], "margin": [],
+                                                   "velocity": []}}}
+    runs = TradeoffRuns(config, resolved_presets(config), ["S2"], [])
+    seeds = lambda knob: [row["seed"] for row in runs.rows if row["knob"] == knob]  # noqa: E731
+    assert seeds("reference") == [4, 5, 6] and seeds("particles") == [4, 5, 6]
+    assert seeds("default") == [4, 5] and seeds("dt") == [4, 5]
+    assert seeds("preset") == [4, 5, 4, 5, 4, 5]  # fast, balanced, accurate
+
+
+# t(0.975, 2), from a printed table of Student's distribution
+T_975_2 = 4.3027
+
+
+def three_seed_study(tmp_path):
+    """References at q/p 0.30, 0.32, 0.34 (spread 0.02) on seeds 1-3; the default at
+    the references' values; dt shifted by +0.029, +0.030, +0.031 (resolved),
+    tolerance by +0.009, +0.010, +0.011 (within the spread: not resolved), margin by
+    +0.05, -0.01, +0.02 (its interval holds 0) and velocity by +0.030, +0.032, +0.034."""
+    shifts = {"dt": (0.029, 0.030, 0.031), "tolerance": (0.009, 0.010, 0.011), "margin": (0.05, -0.01, 0.02),
+              "velocity": (0.030, 0.032, 0.034)}
+    costs = {"default": 3.0, "dt": 1.0, "tolerance": 2.0, "margin": 0.5, "velocity": 1.5}
+    runs = []
+    for seed, reference in zip((1, 2, 3), (0.30, 0.32, 0.34)):
+        runs.append(run_arguments(tmp_path, f"r{seed}", "S2", "reference", "", seed, reference, shear_s=20.0))
+        runs.append(run_arguments(tmp_path, f"d{seed}", "S2", "default", "", seed, reference, shear_s=costs["default"]))
+        for knob, shift in shifts.items():
+            runs.append(run_arguments(tmp_path, f"{knob}{seed}", "S2", knob, "1", seed, reference + shift[seed - 1],
+                                      compress_s=0.0, shear_s=costs[knob]))
+    build_table(tmp_path, *runs)
+    return pd.read_csv(tmp_path / "effects.csv", comment="#", keep_default_na=False).set_index("knob")
+
+
+def test_knob_effects_pair_by_seed_and_resolve_only_beyond_the_interval_and_the_spread(tmp_path):
+    effects = three_seed_study(tmp_path)
+    assert "reference" not in effects.index
+    dt = effects.loc["dt"]
+    assert int(dt["seeds"]) == 3 and float(dt["critical_q_over_p_effect"]) == pytest.approx(0.03)
+    assert float(dt["critical_q_over_p_ci"]) == pytest.approx(T_975_2 * 0.001 / np.sqrt(3), rel=1e-4)
+    assert dt["critical_q_over_p_resolved"] == "yes"
+    # its interval excludes 0, but the effect is below the reference's own spread over seeds (0.02)
+    assert effects.loc["tolerance", "critical_q_over_p_resolved"] == "no"
+    margin = effects.loc["margin"]
+    assert float(margin["critical_q_over_p_effect"]) == pytest.approx(0.02)
+    assert float(margin["critical_q_over_p_ci"]) == pytest.approx(T_975_2 * 0.03 / np.sqrt(3), rel=1e-4)
+    assert margin["critical_q_over_p_resolved"] == "no"
+    velocity = effects.loc["velocity"]
+    assert float(velocity["critical_q_over_p_ci"]) == pytest.approx(T_975_2 * 0.002 / np.sqrt(3), rel=1e-4)
+    assert velocity["critical_q_over_p_resolved"] == "yes"
+    # the peak doubles the critical value, so its effects double; z is the same everywhere: no effect
+    assert float(dt["peak_q_over_p_effect"]) == pytest.approx(0.06)
+    assert float(dt["z_end_effect"]) == 0 and dt["z_end_resolved"] == "no"
+    assert float(dt["wall_s"]) == pytest.approx(1.0) and float(effects.loc["default", "wall_s"]) == pytest.approx(6.0)
+
+
+def test_the_answer_names_the_cheapest_setting_within_each_bound(tmp_path):
+    three_seed_study(tmp_path)
+    markdown = (tmp_path / "tradeoff.md").read_text()
+    answer = markdown.split("## Knob effects")[0]
+    # within 0.005 only the default (effect 0 ± 0, 6 s); within 0.02 the 2 s tolerance run
+    # (0.01 + 0.0025); within 0.05 the 1 s dt run (0.03 + 0.0025), not the 1.5 s velocity one
+    assert "| S2 | 0.005 | default | +0 ± 0 | 6 | 1 |" in answer
+    assert "| S2 | 0.02 | tolerance = 1 | +0.01 ± 0.0025 | 2 | 0.33 |" in answer
+    assert "| S2 | 0.05 | dt = 1 | +0.03 ± 0.0025 | 1 | 0.17 |" in answer
+    # the margin knob is the cheapest, but its interval reaches 0.094: never named
+    assert "margin" not in answer
+    assert "**+0.03 ± 0.0025**" in markdown
+
+
+def test_effects_from_one_seed_have_no_interval_and_the_answer_says_so(tmp_path):
+    reference_and_variants(tmp_path)
+    effects = pd.read_csv(tmp_path / "effects.csv", comment="#", keep_default_na=False).set_index("knob")
+    assert float(effects.loc["dt", "critical_q_over_p_effect"]) == pytest.approx(0.32 - 0.30)
+    assert effects.loc["dt", "critical_q_over_p_ci"] == "" and effects.loc["dt", "critical_q_over_p_resolved"] == ""
+    markdown = (tmp_path / "tradeoff.md").read_text()
+    assert "| S2 | 0.05 | no setting measured (run the reference's settings) |" in markdown
+    assert "no effect has an interval" in markdown

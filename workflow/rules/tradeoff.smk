@@ -159,6 +159,7 @@ rule tradeoff_table:
         shear_cost=TRADEOFF.files(f"{TRADEOFF_BENCHMARK}/shear.tsv"),
     output:
         csv=f"{TRADEOFF_DIR}/tradeoff.csv",
+        effects=f"{TRADEOFF_DIR}/effects.csv",
         markdown=f"{TRADEOFF_DIR}/tradeoff.md",
     params:
         rows=TRADEOFF.identities(),
@@ -183,6 +184,7 @@ rule tradeoff_table:
 rule pareto_figure:
     input:
         f"{TRADEOFF_DIR}/tradeoff.csv",
+        f"{TRADEOFF_DIR}/effects.csv",
     output:
         png=f"{TRADEOFF_DIR}/pareto.png",
         pdf=f"{TRADEOFF_DIR}/pareto.pdf",

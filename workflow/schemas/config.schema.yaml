@@ -510,7 +510,16 @@ properties:
         default: [1, 2]
         description: >-
           deposit seeds of the reference and of the particles knob (at least 2, so that an error below the
-          spread over seeds is reported as such); the other knobs run on the first seed
+          spread over seeds is reported as such); the other knobs run on the first knob_seeds of them
+      knob_seeds:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 1
+        description: >-
+          how many of the seeds (the first ones) every other knob value, the default and each preset run on;
+          a knob's effect gets a confidence interval, and can be resolved, only from 2 seeds on (at most
+          len(seeds))
       reference:
         type: object
         additionalProperties: false

@@ -129,12 +129,16 @@ def _cross_checks(config, schema):
 
 def _tradeoff_checks(tradeoff, schema):
     """Every sample size the particles knob asks for must be one the deposit accepts
-    (the sizes and factors the config leaves out are the schema's defaults)."""
+    (the sizes and factors the config leaves out are the schema's defaults), and the
+    knobs cannot run on more seeds than there are."""
     about = schema["properties"]["tradeoff"]["properties"]
     factors = tradeoff.get("knobs", {}).get("particles", about["knobs"]["properties"]["particles"]["default"])
     sizes = {name: node["default"] for name, node in about["particles"]["properties"].items()}
     sizes.update(tradeoff.get("particles", {}))
     problems = []
+    seeds = tradeoff.get("seeds", about["seeds"]["default"])
+    if tradeoff.get("knob_seeds", 1) > len(seeds):
+        problems.append(f"tradeoff.knob_seeds: {tradeoff['knob_seeds']} is more than the {len(seeds)} tradeoff.seeds")
     for name, base in sizes.items():
         for factor in factors:
             if scaled_size(base, factor) < 10:

@@ -51,11 +51,13 @@ class TradeoffRuns:
 
     def _sample_rows(self, sample):
         """The reference on every seed, the default settings that the knobs vary, each
-        knob value (the particles knob on every seed, the others on the first), each
-        preset; all but the reference and the particles knob on the first seed."""
+        knob value (the particles knob on every seed, the others on the first
+        knob_seeds), each preset; all but the reference and the particles knob on the
+        first knob_seeds seeds."""
         default, seeds = self.default(sample), self.tradeoff["seeds"]
+        knob_seeds = seeds[:self.tradeoff["knob_seeds"]]
         rows = [self._row(sample, REFERENCE, "", seed, {**default, **self.tradeoff["reference"]}) for seed in seeds]
-        rows.append(self._row(sample, DEFAULT, "", seeds[0], default))
+        rows += [self._row(sample, DEFAULT, "", seed, default) for seed in knob_seeds]
         for knob, values in self.tradeoff["knobs"].items():
             if knob in POLYHEDRON_KNOBS and sample not in self.polyhedron_samples:
                 continue
@@ -64,9 +66,9 @@ class TradeoffRuns:
                     size = scaled_size(default["particles"], value)
                     rows += [self._row(sample, knob, size, seed, {**default, knob: size}) for seed in seeds]
                 else:
-                    rows.append(self._row(sample, knob, value, seeds[0], {**default, knob: value}))
+                    rows += [self._row(sample, knob, value, seed, {**default, knob: value}) for seed in knob_seeds]
         for name, physics in self.preset_physics.items():
-            rows.append(self._row(sample, PRESET, name, seeds[0], {**default, **physics}))
+            rows += [self._row(sample, PRESET, name, seed, {**default, **physics}) for seed in knob_seeds]
         return rows
 
     def run_names(self):

@@ -17,6 +17,12 @@ metrics and errors; its files are not read. It takes no part in the reference me
 and spread; where fewer than two of a sample's reference runs finished, that sample's
 errors are left empty (and the Markdown says so) rather than the table not written.
 
+A second table, the knob effects, has one row per knob value (the default and each
+preset included): its mean cost and, for the headline metrics, the effect of the knob
+against the reference paired by seed, with its confidence interval and whether it is
+resolved. The Markdown opens with the answer to "to get q/p within X of the converged
+answer, what do I run, at what cost" drawn from those intervals.
+
 Definitions: DEFINITIONS below (also written into the Markdown table)."""
 import argparse
 import csv
@@ -27,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from outputs import (csv_comment, open_polyshear_h5, provenance_of_csv, provenance_of_h5, run,  # noqa: E402
@@ -41,6 +48,8 @@ REFERENCE = "reference"
 # a constant, not the docstring: under Snakemake's script directive the module has none
 DEFINITIONS = """\
   cost            wall_s: wall seconds of compression + shear (the benchmarks' `s`);
+                  shear_s_per_strain: the shear's wall seconds over its last eps_q (one
+                  thread per run, so also its CPU seconds per unit strain);
                   particle_steps_per_s: particles x (compression + shear steps) / wall_s;
                   median_sweeps: the median NLGS sweeps per step of the shear series.
   critical state  the series rows whose eps_q >= F * the run's largest eps_q
@@ -60,11 +69,26 @@ DEFINITIONS = """\
   error           metric - the mean of the sample's finished reference runs; noise: the
                   sample standard deviation of the metric over the reference runs;
                   below_noise: |error| <= noise (the error cannot be told from the
-                  spread over seeds)."""
+                  spread over seeds).
+  effect          (the effects table) for a knob value run on seeds i = 1..n that the
+                  reference also finished on: d_i = metric_i - reference metric_i, the
+                  effect is mean(d) and ci the half-width of its 95 % Student interval,
+                  t(0.975, n - 1) sd(d) / sqrt(n): pairing by seed takes out the part of
+                  the packing-to-packing scatter both runs share. No ci below n = 2.
+  resolved        yes when the interval excludes 0 (|effect| > ci) and |effect| exceeds
+                  the reference's own spread over seeds (noise); no otherwise; empty
+                  below n = 2.
+  within X        (the answer) the cheapest knob value, default or preset (by mean
+                  wall_s) whose |critical_q_over_p effect| + ci <= X: within X of the
+                  reference at 95 % confidence."""
 # the metrics, in table order (DEFINITIONS says what each is)
 METRICS = ["peak_q_over_p", "critical_q_over_p", "z_end", "epsp_end", "a", "a_n", "a_t", "mean_overlap_over_d",
            "max_overlap_over_d", "stress_mismatch"]
-COST = ["wall_s", "compress_s", "shear_s", "particles", "particle_steps_per_s", "median_sweeps"]
+COST = ["wall_s", "compress_s", "shear_s", "shear_s_per_strain", "particles", "particle_steps_per_s", "median_sweeps"]
+# the metrics whose knob effects get confidence intervals, and the answer's q/p bounds
+EFFECT_METRICS = ["critical_q_over_p", "peak_q_over_p", "epsp_end", "z_end"]
+CONFIDENCE = 0.95
+WITHIN = (0.005, 0.01, 0.02, 0.05)
 
 
 # ---------------------------------------------------------------------------- reading
@@ -126,7 +150,9 @@ def measure_run(series, snapshots, gaps, diameters, fraction):
 def measure_cost(compress_s, shear_s, particles, compress_steps, series):
     wall_s = compress_s + shear_s
     steps = compress_steps + int(series["step"].iloc[-1])
-    return dict(wall_s=wall_s, compress_s=compress_s, shear_s=shear_s, particles=particles,
+    strain = float(series["epsq"].iloc[-1])
+    return dict(wall_s=wall_s, compress_s=compress_s, shear_s=shear_s,
+                shear_s_per_strain=shear_s / strain if strain > 0 else float("nan"), particles=particles,
                 particle_steps_per_s=particles * steps / wall_s if wall_s > 0 else float("nan"),
                 median_sweeps=float(series["sweeps"].median()))
 
@@ -169,6 +195,78 @@ def add_errors(rows):
     return empty
 
 
+# ---------------------------------------------------------------------------- knob effects
+
+def paired_effect(differences, noise):
+    """(effect, ci, resolved) of the differences knob - reference on shared seeds
+    (DEFINITIONS: effect, resolved); ci and resolved are None below two seeds."""
+    differences = np.asarray(differences, dtype=float)
+    if differences.size == 0:
+        return None, None, None
+    effect = float(differences.mean())
+    if differences.size < 2:
+        return effect, None, None
+    quantile = stats.t.ppf(0.5 + CONFIDENCE / 2, differences.size - 1)
+    ci = float(quantile * differences.std(ddof=1) / math.sqrt(differences.size))
+    return effect, ci, bool(abs(effect) > ci and abs(effect) > noise)
+
+
+def mean_of(rows, name):
+    values = [row[name] for row in rows]
+    return float(np.mean(values)) if values else None
+
+
+def knob_effects(rows):
+    """One row per (sample, knob, value) but the reference: its runs, its mean cost and
+    each EFFECT_METRICS' paired effect against the reference; the effects are empty
+    for a sample whose errors are (add_errors)."""
+    groups = {}
+    for row in rows:
+        if row["knob"] != REFERENCE:
+            groups.setdefault((row["sample"], row["knob"], str(row["value"])), []).append(row)
+    effects = []
+    for (sample, knob, value), members in groups.items():
+        references = {str(row["seed"]): row for row in rows
+                      if row["sample"] == sample and row["knob"] == REFERENCE and row["finished"]}
+        finished = [row for row in members if row["finished"]]
+        paired = [row for row in finished if str(row["seed"]) in references
+                  and row[f"{EFFECT_METRICS[0]}_noise"] is not None]
+        effect = dict(sample=sample, knob=knob, value=value, runs=len(members), finished=len(finished),
+                      seeds=len(paired), **{name: mean_of(finished, name) for name in
+                                            ("wall_s", "shear_s_per_strain", "median_sweeps")})
+        for metric in EFFECT_METRICS:
+            differences = [row[metric] - references[str(row["seed"])][metric] for row in paired]
+            noise = paired[0][f"{metric}_noise"] if paired else None
+            effect.update(zip((f"{metric}_effect", f"{metric}_ci", f"{metric}_resolved"),
+                              paired_effect(differences, noise)))
+        effects.append(effect)
+    return effects
+
+
+def setting_name(effect):
+    if effect["knob"] in ("default", "preset"):
+        return effect["value"] if effect["knob"] == "preset" else "default"
+    return f"{effect['knob']} = {effect['value']}"
+
+
+def answer(effects, within=WITHIN):
+    """[(sample, X, the cheapest effect row within X at 95 % confidence or None)]."""
+    metric = "critical_q_over_p"
+    rows = []
+    for sample in sorted({effect["sample"] for effect in effects}):
+        bounded = [effect for effect in effects if effect["sample"] == sample and effect[f"{metric}_ci"] is not None]
+        for bound in within:
+            inside = [effect for effect in bounded
+                      if abs(effect[f"{metric}_effect"]) + effect[f"{metric}_ci"] <= bound]
+            rows.append((sample, bound, min(inside, key=lambda effect: effect["wall_s"]) if inside else None))
+    return rows
+
+
+def effect_columns():
+    names = ["sample", "knob", "value", "runs", "finished", "seeds", "wall_s", "shear_s_per_strain", "median_sweeps"]
+    return names + [f"{metric}_{part}" for metric in EFFECT_METRICS for part in ("effect", "ci", "resolved")]
+
+
 # ---------------------------------------------------------------------------- the table
 
 def columns():
@@ -188,23 +286,75 @@ def cell(value):
     return str(value)
 
 
-def to_csv(rows, provenance):
+def to_csv(rows, names, provenance):
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(columns())
+    writer.writerow(names)
     for row in rows:
-        writer.writerow([cell(row[name]) for name in columns()])
+        writer.writerow([cell(row[name]) for name in names])
     return csv_comment(provenance) + buffer.getvalue()
 
 
-def to_markdown(rows, study, provenance, empty_errors=None):
-    """The headline columns; the CSV holds every metric, error and noise. empty_errors:
-    {sample: why its errors are empty}, from add_errors."""
+def answer_markdown(effects):
+    """The answer table: for each sample and bound, the cheapest setting within it."""
+    defaults = {effect["sample"]: effect["wall_s"] for effect in effects if effect["knob"] == "default"}
+    lines = ["## To get the critical-state q/p within X of the converged answer", "",
+             "The cheapest setting measured whose critical-state q/p lies within X of the reference's at 95 % "
+             "confidence (|effect| + ci <= X, the effects table below); cost as the mean wall seconds of "
+             "compression + shear, one thread, and against the default's.", "",
+             "| sample | X | use | its effect ± ci | wall s | × default |", "|---|---:|---|---|---:|---:|"]
+    for sample, bound, best in answer(effects):
+        if best is None:
+            lines.append(f"| {sample} | {bound:g} | no setting measured (run the reference's settings) | | | |")
+            continue
+        ratio = best["wall_s"] / defaults[sample] if defaults.get(sample) else float("nan")
+        lines.append(f"| {sample} | {bound:g} | {setting_name(best)} | {best['critical_q_over_p_effect']:+.3g} ± "
+                     f"{best['critical_q_over_p_ci']:.2g} | {best['wall_s']:.3g} | {ratio:.2g} |")
+    if not any(effect["critical_q_over_p_ci"] is not None for effect in effects):
+        lines += ["", "No knob value ran on two seeds the reference also finished on, so no effect has an "
+                  "interval and no setting can be named (tradeoff.knob_seeds)."]
+    return lines + [""]
+
+
+def effect_cell(effect, metric):
+    if effect[f"{metric}_effect"] is None:
+        return ""
+    text = f"{effect[f'{metric}_effect']:+.3g}"
+    if effect[f"{metric}_ci"] is None:
+        return text
+    text += f" ± {effect[f'{metric}_ci']:.2g}"
+    return f"**{text}**" if effect[f"{metric}_resolved"] else text
+
+
+def effects_markdown(effects):
+    lines = ["## Knob effects", "",
+             "Each knob value's effect against the reference, paired by seed, ± the half-width of its 95 % "
+             "interval; **bold**: resolved (the interval excludes 0 and the effect exceeds the reference's spread "
+             "over seeds). An effect from one seed has no interval.", "",
+             "| sample | knob | value | seeds | wall s | shear s per unit strain | median sweeps | "
+             + " | ".join(EFFECT_METRICS) + " |", "|---|---|---|---:|---:|---:|---:|" + "---|" * len(EFFECT_METRICS)]
+    for effect in effects:
+        cost = [cell_3(effect[name]) for name in ("wall_s", "shear_s_per_strain", "median_sweeps")]
+        lines.append("| " + " | ".join([effect["sample"], effect["knob"], effect["value"], str(effect["seeds"])] + cost
+                                       + [effect_cell(effect, metric) for metric in EFFECT_METRICS]) + " |")
+    return lines + [""]
+
+
+def cell_3(value):
+    return "" if value is None else f"{value:.3g}"
+
+
+def to_markdown(rows, effects, study, provenance, empty_errors=None):
+    """The answer, the knob effects, then each run's headline columns; the CSVs hold
+    every metric, error and noise. empty_errors: {sample: why its errors are empty},
+    from add_errors."""
     shown = ["critical_q_over_p", "z_end", "epsp_end", "max_overlap_over_d", "stress_mismatch"]
     unfinished = [row for row in rows if not row["finished"]]
-    lines = [f"# Speed/accuracy trade study: study `{study}`", "",
-             "Each metric's error is against the mean of the sample's reference runs; `~` marks an error within "
-             "the reference's spread over seeds (the sample standard deviation).", ""]
+    lines = [f"# Speed/accuracy trade study: study `{study}`", ""] + answer_markdown(effects)
+    lines += effects_markdown(effects)
+    lines += ["## Runs", "",
+              "Each metric's error is against the mean of the sample's reference runs; `~` marks an error within "
+              "the reference's spread over seeds (the sample standard deviation).", ""]
     if unfinished:
         lines += [f"{len(unfinished)} of the {len(rows)} runs did not finish: their rows say why, and they take no "
                   "part in the errors or the Pareto figure.", ""]
@@ -241,7 +391,8 @@ def main(argv=None):
     parser.add_argument("--critical-fraction", type=float, default=DEFAULT_CRITICAL_FRACTION,
                         help=f"critical state: eps_q >= F * max eps_q (default {DEFAULT_CRITICAL_FRACTION})")
     parser.add_argument("--csv", required=True, help="output: the table as CSV")
-    parser.add_argument("--markdown", required=True, help="output: the table as Markdown")
+    parser.add_argument("--effects", required=True, help="output: the knob effects as CSV")
+    parser.add_argument("--markdown", required=True, help="output: the answer, the effects and the table as Markdown")
     args = parser.parse_args(argv)
     if not 0 < args.critical_fraction < 1:
         raise SystemExit(f"error: --critical-fraction {args.critical_fraction}: must lie in (0, 1)")
@@ -273,8 +424,10 @@ def main(argv=None):
                   "critical state": f"mean over eps_q >= {args.critical_fraction:g} * max eps_q",
                   "error": "metric - mean of the sample's finished reference runs; noise: their sample standard "
                            "deviation"}
-    write_text(args.csv, to_csv(rows, provenance))
-    write_text(args.markdown, to_markdown(rows, args.study, provenance, empty_errors))
+    effects = knob_effects(rows)
+    write_text(args.csv, to_csv(rows, columns(), provenance))
+    write_text(args.effects, to_csv(effects, effect_columns(), provenance))
+    write_text(args.markdown, to_markdown(rows, effects, args.study, provenance, empty_errors))
 
 
 def from_snakemake(rule):
@@ -286,7 +439,7 @@ def from_snakemake(rule):
     for identity, paths in zip(rule.params.rows, files):
         arguments += ["--run", *identity, *paths]
     return arguments + ["--study", rule.params.study, "--critical-fraction", rule.params.critical_fraction,
-                        "--csv", rule.output.csv, "--markdown", rule.output.markdown]
+                        "--csv", rule.output.csv, "--effects", rule.output.effects, "--markdown", rule.output.markdown]
 
 
 if __name__ == "__main__":
