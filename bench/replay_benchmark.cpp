@@ -28,6 +28,7 @@
 // A variant SPEC is a method, then options after colons:
 //   gs | nncg             Gauss-Seidel sweeps, or NNCG (convergence.hpp)
 //   :tol=T  :cap=N        the stopping test's tolerance and sweep cap (default: the recorded run's)
+//   :sm=K  :cg=M          a subspace step of M conjugate-gradient products every K sweeps (nlgs.cpp)
 // e.g. --variant gs --variant nncg --variant nncg:tol=1e-5:cap=5000
 #include <omp.h>
 
@@ -80,6 +81,10 @@ Variant parse_variant(const std::string& spec, const NlgsOptions& recorded) {
       variant.nlgs.tolerance = std::stod(value);
     else if (key == "cap" && !value.empty())
       variant.nlgs.max_sweeps = std::stoi(value);
+    else if (key == "sm" && !value.empty())
+      variant.nlgs.subspace_every = std::stoi(value);
+    else if (key == "cg" && !value.empty())
+      variant.nlgs.subspace_iterations = std::stoi(value);
     else
       throw std::invalid_argument("variant '" + spec + "': unknown option '" + part + "'");
   }

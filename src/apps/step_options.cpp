@@ -51,6 +51,18 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
                    "shears but with a critical q/p 0.011 higher on 1000 spheres (docs/benchmarks.md)")
       ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
       ->capture_default_str();
+  command.add_option("--subspace-every", flags.step.nlgs.subspace_every,
+                     "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
+                     "normal impulses of the others that are closed), the sweeps then repairing what it changed "
+                     "(subspace minimisation after Silcowitz et al. 2010); 0: never. On the default study's shear "
+                     "steps, 10 reached Gauss-Seidel's residual 1.5x (spheres) and 2x (polyhedra) faster on one "
+                     "thread (docs/benchmarks.md); its whole shears are not compared yet")
+      ->check(in_range(0, 100000000))
+      ->capture_default_str();
+  command.add_option("--subspace-iterations", flags.step.nlgs.subspace_iterations,
+                     "conjugate-gradient products of each subspace solve (--subspace-every)")
+      ->check(in_range(1, 100000))
+      ->capture_default_str();
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
       ->check(in_range(0.0, 1e6))
       ->capture_default_str();
@@ -87,6 +99,9 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
 StepOptions resolved_step_options(const SteppingFlags& flags) {
   StepOptions options = flags.step;
   options.nlgs.method = flags.sweep_method == "gauss_seidel" ? SweepMethod::gauss_seidel : SweepMethod::nncg;
+  if (options.nlgs.method == SweepMethod::nncg && options.nlgs.subspace_every > 0)
+    throw std::invalid_argument("--subspace-every runs with --sweep-method gauss_seidel only (nncg's conjugate "
+                                "directions would count the subspace step's change as a sweep's)");
   if (flags.gravity.size() == 1) {
     options.gravity = Vec3(0, 0, -flags.gravity[0]);
   } else if (flags.gravity.size() == 3) {
@@ -98,8 +113,10 @@ StepOptions resolved_step_options(const SteppingFlags& flags) {
   return options;
 }
 
+// The subspace keys appear only when the subspace solve runs, so that a checkpoint
+// of a run without them still matches.
 nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepOptions& step) {
-  return {{"friction", flags.laws.particle_friction},
+  nlohmann::ordered_json settings = {{"friction", flags.laws.particle_friction},
           {"wall_friction", flags.laws.wall_friction},
           {"restitution", flags.laws.restitution},
           {"dt", step.time_step},
@@ -115,6 +132,11 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"feature_tolerance", step.polyhedra.feature_tolerance},
           {"wall_speed_limit", step.wall_speed_limit},
           {"overlap_allowance", step.overlap_allowance}};
+  if (step.nlgs.subspace_every > 0) {
+    settings["subspace_every"] = step.nlgs.subspace_every;
+    settings["subspace_iterations"] = step.nlgs.subspace_iterations;
+  }
+  return settings;
 }
 
 void add_checkpoint_flags(CLI::App& command, CheckpointFlags& flags) {

@@ -39,6 +39,10 @@ struct NlgsOptions {
   // 2002): the cap must exceed the number of contact layers across the sample.
   int max_sweeps = 1000;
   SweepMethod method = SweepMethod::gauss_seidel;
+  // gauss_seidel: every subspace_every sweeps (0: never), a conjugate-gradient solve
+  // of the contacts that stick, subspace_iterations products long (Nlgs::subspace_step)
+  int subspace_every = 0;
+  int subspace_iterations = 10;
   LocalSolverOptions local;
 };
 

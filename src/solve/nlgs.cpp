@@ -141,6 +141,14 @@ Vec3 Nlgs::point_velocity(int body, const Vec3& lever) const {
   return velocity_[b] + angular_velocity_[b].cross(lever);
 }
 
+// U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) + b e_n, at the bodies' velocities now
+Vec3 Nlgs::local_velocity(const SweepRow& row) const {
+  Vec3 velocity =
+      row.frame.transpose() * (point_velocity(row.body_b, row.lever_b) - point_velocity(row.body_a, row.lever_a));
+  velocity[0] += row.bias;
+  return velocity;
+}
+
 // P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P); a body
 // impulses do not move is left alone (threads share the walls).
 void Nlgs::apply(const SweepRow& row, const Vec3& world) {
@@ -192,6 +200,10 @@ NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>*
       report.converged = true;
       break;
     }
+    // not with nncg: its conjugate directions would take the subspace step's change for a sweep's
+    if (!conjugate_gradients && options.subspace_every > 0 && sweep_count % options.subspace_every == 0 &&
+        sweep_count < options.max_sweeps)
+      subspace_step(options.subspace_iterations);
     if (conjugate_gradients && sweep_count < options.max_sweeps) {
       const double change_squared = change.change_squared();
       conjugate.pending = true;
@@ -316,14 +328,136 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
   return change;
 }
 
+// Subspace minimisation (after Silcowitz, Niebe & Erleben's PGS-SM, 2010). The
+// sweeps settle which contacts are open, slide or stick. At the solution a sticking
+// contact has its whole local velocity U = u + b e_n at 0, and a closed one that
+// slides (or has no friction) its normal part U_n. On that free set F (sticking:
+// all three components; sliding or frictionless: the normal, its tangential impulse
+// held), with every other impulse held, the impulses solve the linear
+//   W_FF dr_F = -U_F,
+// W = H M^-1 H^T symmetric positive semi-definite (redundant points of a face make
+// it singular, and consistent), so conjugate gradients carry a correction across
+// the packing in O(sqrt(cond W)) products where a sweep carries it one contact
+// further: preconditioned by each row's own block (W_kk on its free components),
+// each product one pass over the free rows into the bodies and one back. The result
+// r + dr is projected on each cone and the bodies moved by what changed. That raises
+// the natural-map residual at once (contacts whose state the step changed), and the
+// sweeps that follow repair it locally, which a sweep does fast; what the step
+// removed is the smooth, packing-wide part, which sweeps remove slowly.
+void Nlgs::subspace_step(int iterations) {
+  const std::size_t rows = rows_.size();
+  free_mask_.assign(rows, Vec3::Zero());
+  free_rows_.clear();
+  for (std::size_t k = 0; k < rows; ++k) {
+    const SweepRow& row = rows_[k];
+    if (!(row.impulse[0] > 0)) continue;
+    const bool sticks = row.friction > 0 && row.impulse.tail<2>().norm() < (1 - 1e-9) * row.friction * row.impulse[0];
+    free_mask_[k] = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
+    free_rows_.push_back(int(k));
+  }
+  if (free_rows_.empty()) return;
+  subspace_step_.assign(rows, Vec3::Zero());
+  subspace_residual_.assign(rows, Vec3::Zero());
+  subspace_preconditioned_.assign(rows, Vec3::Zero());
+  subspace_direction_.assign(rows, Vec3::Zero());
+  subspace_product_.assign(rows, Vec3::Zero());
+  // the residual -U_F, its preconditioned form z and the first direction p = z
+  double residual_dot = 0;
+  for (int index : free_rows_) {
+    const auto k = std::size_t(index);
+    const SweepRow& row = rows_[k];
+    subspace_residual_[k] = -free_mask_[k].cwiseProduct(local_velocity(row));
+    subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
+    subspace_direction_[k] = subspace_preconditioned_[k];
+    residual_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
+  }
+  // stop once the residual is rounding, or the direction all but in W's null space
+  // (the redundant points' self-equilibrated impulses): either would make alpha
+  // rounding over rounding, and a step that the projection turns into a real push
+  const double first_dot = residual_dot;
+  for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
+    free_set_product(subspace_direction_, subspace_product_);
+    double curvature = 0;
+    double own_curvature = 0;  // p^T diag(W_kk) p: what p would cost if its rows did not interact
+    for (int index : free_rows_) {
+      const auto k = std::size_t(index);
+      const Vec3& direction = subspace_direction_[k];
+      curvature += direction.dot(subspace_product_[k]);
+      own_curvature += direction.dot(free_mask_[k].cwiseProduct(rows_[k].delassus * direction));
+    }
+    if (!(curvature > 1e-10 * own_curvature)) break;
+    const double alpha = residual_dot / curvature;
+    double next_dot = 0;
+    for (int index : free_rows_) {
+      const auto k = std::size_t(index);
+      subspace_step_[k] += alpha * subspace_direction_[k];
+      subspace_residual_[k] -= alpha * subspace_product_[k];
+      subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
+      next_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
+    }
+    const double beta = next_dot / residual_dot;
+    residual_dot = next_dot;
+    for (int index : free_rows_) {
+      const auto k = std::size_t(index);
+      subspace_direction_[k] = subspace_preconditioned_[k] + beta * subspace_direction_[k];
+    }
+  }
+  // project, and move the bodies by what changed
+  for (int index : free_rows_) {
+    const auto k = std::size_t(index);
+    SweepRow& row = rows_[k];
+    const Vec3 projected = project_on_cone(row.impulse + subspace_step_[k], row.friction);
+    subspace_step_[k] = projected - row.impulse;
+    if (!subspace_step_[k].isZero(0)) apply(row, row.frame * subspace_step_[k]);
+    row.impulse = projected;
+  }
+}
+
+// product = (W direction) on the free components of the free rows: the bodies'
+// velocity change M^-1 H direction, then each row's local part of it.
+void Nlgs::free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3>& product) {
+  product_velocity_.assign(velocity_.size(), Vec3::Zero());
+  product_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
+  for (int index : free_rows_) {
+    const SweepRow& row = rows_[std::size_t(index)];
+    const Vec3 world = row.frame * direction[std::size_t(index)];
+    const auto a = static_cast<std::size_t>(row.body_a);
+    const auto b = static_cast<std::size_t>(row.body_b);
+    if (moves_[b]) {
+      product_velocity_[b] += inverse_mass_[b] * world;
+      product_angular_velocity_[b] += inverse_inertia_[b] * row.lever_b.cross(world);
+    }
+    if (moves_[a]) {
+      product_velocity_[a] -= inverse_mass_[a] * world;
+      product_angular_velocity_[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
+    }
+  }
+  for (int index : free_rows_) {
+    const auto k = std::size_t(index);
+    const SweepRow& row = rows_[k];
+    const auto a = static_cast<std::size_t>(row.body_a);
+    const auto b = static_cast<std::size_t>(row.body_b);
+    const Vec3 relative = product_velocity_[b] + product_angular_velocity_[b].cross(row.lever_b) -
+                          product_velocity_[a] - product_angular_velocity_[a].cross(row.lever_a);
+    product[k] = free_mask_[k].cwiseProduct(row.frame.transpose() * relative);
+  }
+}
+
+// The row's own block inverted on its free components: W_kk^-1 for a sticking
+// contact, 1 / W_nn for a frictionless one.
+Vec3 Nlgs::precondition(std::size_t k, const Vec3& residual) const {
+  const Mat3& delassus = rows_[k].delassus;
+  if (free_mask_[k][1] == 0) return Vec3(residual[0] / delassus(0, 0), 0, 0);
+  if (blocks_[k].invertible) return blocks_[k].inverse * residual;
+  return residual.cwiseQuotient(delassus.diagonal());
+}
+
 double Nlgs::natural_map_residual() const {
   double error_squared = 0;
   double free_squared = 0;
   for (std::size_t k = 0; k < rows_.size(); ++k) {
     const SweepRow& row = rows_[k];
-    Vec3 velocity = row.frame.transpose() * (point_velocity(row.body_b, row.lever_b) - point_velocity(row.body_a, row.lever_a));
-    velocity[0] += row.bias;
-    error_squared += natural_map(row.impulse, velocity, row.friction).squaredNorm();
+    error_squared += natural_map(row.impulse, local_velocity(row), row.friction).squaredNorm();
     Vec3 free = free_velocity_[k];
     free[0] += row.bias;
     free_squared += free.squaredNorm();

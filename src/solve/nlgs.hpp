@@ -104,7 +104,11 @@ class Nlgs {
   SweepChange sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local);
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
   void conjugate_bodies(const ConjugateStep& conjugate);
+  void subspace_step(int iterations);
+  void free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3>& product);
+  Vec3 precondition(std::size_t row, const Vec3& residual) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
+  Vec3 local_velocity(const SweepRow& row) const;
   void apply(const SweepRow& row, const Vec3& world_impulse);  // P on body b, -P on a
 
   // per solver body [bodies], numbered slab after slab, then the bodies no slab holds
@@ -128,6 +132,14 @@ class Nlgs {
   std::vector<Vec3> sweep_change_;     // nncg: dr of the last sweep
   std::vector<Vec3> direction_;        // nncg: the conjugate direction p
   std::vector<int> source_;            // its index in the gathered rows
+  // subspace: each row's free components (1: solved, 0: held), the free rows, the
+  // conjugate-gradient vectors, and the body velocity change of a product
+  std::vector<Vec3> free_mask_;
+  std::vector<int> free_rows_;
+  std::vector<Vec3> subspace_step_, subspace_residual_, subspace_preconditioned_, subspace_direction_,
+      subspace_product_;
+  std::vector<Vec3> product_velocity_;
+  std::vector<Vec3> product_angular_velocity_;
   // per group [groups + 1]: its first row; phases [4]: their first group (the last
   // phase is the serial group)
   std::vector<int> group_start_;

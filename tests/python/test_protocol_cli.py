@@ -293,3 +293,21 @@ def test_a_full_disk_stops_the_run_cleanly_and_it_resumes_once_space_is_back(com
     assert checkpoint.read_bytes() == kept
     resume(shear_command(compressed, output, 0.1), output, checkpoint)
     assert output.exists()
+
+
+def test_the_subspace_solve_is_recorded_when_on_and_refused_with_nncg(compressed):
+    settings = {}
+    for name, extra in (("plain", []), ("subspace", ["--subspace-every", "10", "--subspace-iterations", "7"])):
+        output = compressed / f"{name}.h5"
+        subprocess.run([str(PROGRAM), "shear", "-i", str(compressed / "compress.h5"), "-o", str(output),
+                        "--max-strain", "0.005", "--snapshots", "0.005", "--threads", "1", *extra],
+                       check=True, capture_output=True)
+        with h5py.File(output) as handle:
+            settings[name] = json.loads(text(handle.attrs["settings"]))
+    # absent when off, so that the checkpoints of runs made before it still match
+    assert "subspace_every" not in settings["plain"]
+    assert settings["subspace"]["subspace_every"] == 10 and settings["subspace"]["subspace_iterations"] == 7
+    refused = subprocess.run(shear_command(compressed, compressed / "refused.h5", 10)
+                             + ["--sweep-method", "nncg", "--subspace-every", "10"], capture_output=True, text=True)
+    assert refused.returncode != 0 and "--subspace-every runs with --sweep-method gauss_seidel only" in refused.stderr
+    assert not (compressed / "refused.h5").exists()

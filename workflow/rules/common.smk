@@ -123,6 +123,9 @@ def physics_flags(physics):
         f" --class-tolerance {physics['class_tolerance']}"
         f" --wall-speed-limit {physics['wall_speed_limit']} --margin {margin}"
         f" --overlap-allowance {physics['overlap_allowance']}"
+        # only when on, so that turning it on reruns what it changes and nothing else
+        + (f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
+           if physics["subspace_every"] > 0 else "")
     )
 
 

@@ -282,6 +282,23 @@ properties:
           (nonsmooth nonlinear conjugate gradients over the same sweeps: 2-2.5x faster to the same
           natural-map residual on the study's shears, but its critical-state q/p of 1000 spheres
           came out 0.011 higher, beyond the packings' scatter: docs/benchmarks.md)
+      subspace_every:
+        type: integer
+        minimum: 0
+        maximum: 100000000
+        default: 0
+        description: >-
+          every this many NLGS sweeps, one conjugate-gradient solve of the sticking contacts (and of the
+          normal impulses of the other closed ones), repaired by the sweeps that follow (subspace
+          minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.5x (spheres) and 2x
+          (polyhedra) faster on the default study's shear steps, one thread; whole shears not compared
+          yet (docs/benchmarks.md)
+      subspace_iterations:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 10
+        description: conjugate-gradient products of each subspace solve (subspace_every)
       gravity:
         type: number
         minimum: 0
@@ -574,6 +591,11 @@ properties:
             items: {$ref: "#/properties/physics/properties/margin"}
             default: [0.05, 0.1, 0.3, 1.0]
             description: broad-phase skins, in smallest radii
+          subspace_every:
+            type: array
+            items: {$ref: "#/properties/physics/properties/subspace_every"}
+            default: []
+            description: sweeps between two subspace solves (0 off); empty by default, so a study measures it only when asked
           velocity:
             type: array
             items: {$ref: "#/properties/shear/properties/velocity"}

@@ -115,6 +115,7 @@ TEST(PolyhedronEngine, CubeRestsFaceDownOnAPlane) {
 struct InclineCase {
   const char* shape;
   double friction;
+  int subspace_every = 0;  // with subspace steps after every sweep: the same answers
 };
 
 class PolyhedronIncline : public ::testing::TestWithParam<InclineCase> {};
@@ -127,7 +128,9 @@ TEST_P(PolyhedronIncline, SticksOrSlidesAsCoulombSays) {
   const bool cube = std::string(incline.shape) == "cube";
   OnPlane setup = cube ? resting_on_plane(box_polyhedron(Vec3::Constant(side / 2)), side / 2, normal, incline.friction)
                        : resting_on_plane(tetrahedron(side), tetrahedron_base_depth(side), normal, incline.friction);
-  MoreauJean stepper(setup.scene, with_gravity(1e-4, cube ? 4 : 3));
+  StepOptions options = with_gravity(1e-4, cube ? 4 : 3);
+  options.nlgs.subspace_every = incline.subspace_every;
+  MoreauJean stepper(setup.scene, options);
   const int steps = 2000;
   for (int step = 0; step < steps; ++step) ASSERT_TRUE(stepper.step().converged);
   const double t = stepper.time();
@@ -142,10 +145,13 @@ TEST_P(PolyhedronIncline, SticksOrSlidesAsCoulombSays) {
 
 INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
                          ::testing::Values(InclineCase{"cube", 0.5}, InclineCase{"cube", 0.2},
-                                           InclineCase{"tetrahedron", 0.5}, InclineCase{"tetrahedron", 0.2}),
+                                           InclineCase{"tetrahedron", 0.5}, InclineCase{"tetrahedron", 0.2},
+                                           InclineCase{"cube", 0.5, 1}, InclineCase{"cube", 0.2, 1},
+                                           InclineCase{"tetrahedron", 0.5, 1}, InclineCase{"tetrahedron", 0.2, 1}),
                          [](const auto& param_info) {
                            return std::string(param_info.param.shape) +
-                                  (param_info.param.friction > 0.3 ? "Sticks" : "Slides");
+                                  (param_info.param.friction > 0.3 ? "Sticks" : "Slides") +
+                                  (param_info.param.subspace_every > 0 ? "WithSubspaceSteps" : "");
                          });
 
 // Five cubes stacked face on face: each interface carries the weight of the cubes
@@ -156,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
 // the indeterminacy leaves free, to states where the sweep change measures that
 // drift and stays near 1e-9 for 1e4 sweeps (4 of 20 000 steps at that cap), and
 // where slow sliding is a solution: the tower creeps by 4e-7 m (docs/benchmarks.md).
-TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
+void expect_tower_carries_its_weight(int steps, int subspace_every) {
   Scene scene;
   const int material = add_material(scene);
   set_contact_law(scene, material, material, 0.5, 0);
@@ -167,9 +173,10 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
                material);
   StepOptions options = with_gravity(2e-4);
   options.nlgs.method = SweepMethod::gauss_seidel;
+  options.nlgs.subspace_every = subspace_every;
   MoreauJean stepper(scene, options);
   const std::vector<Vec3> start = scene.state.position;
-  for (int step = 0; step < 20000; ++step) {
+  for (int step = 0; step < steps; ++step) {
     const StepReport report = stepper.step();
     ASSERT_TRUE(report.converged) << "step " << step << ": " << report.sweeps << " sweeps, residual "
                                   << report.residual << ", " << report.contact_points << " points";
@@ -189,6 +196,12 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) {
     EXPECT_LT((scene.state.position[static_cast<std::size_t>(body)] - start[static_cast<std::size_t>(body)]).norm(),
               1e-9 * side);
 }
+
+TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) { expect_tower_carries_its_weight(20000, 0); }
+
+// A subspace step after every sweep: its conjugate gradients run on the stack's
+// singular (hyperstatic) sticking block, and must leave it resting as the sweeps do.
+TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeightWithSubspaceSteps) { expect_tower_carries_its_weight(5000, 1); }
 
 // A polyhedron scene never calls a sphere narrow phase: two cubes on a floor test
 // only polyhedron-polyhedron and polyhedron-plane pairs, one call per candidate.

@@ -54,22 +54,25 @@ TEST(NaturalMapResidual, IsTheAssembledProblemsAndShrinksAsTheSolveConverges) {
 }
 
 // Every method solves one step of the compressed box to a tight natural-map
-// residual and lands on the same velocities. Without friction the velocities solve
-// a strictly convex problem, so they are unique whatever path the sweeps take;
-// with friction they need not be, but on this box they are.
+// residual and lands on the same velocities: Gauss-Seidel, NNCG, and Gauss-Seidel
+// with a subspace step every 5 sweeps. Without friction the velocities solve a
+// strictly convex problem, so they are unique whatever path the sweeps take; with
+// friction they need not be, but on this box they are.
 TEST(SweepMethods, FindTheSameVelocities) {
   for (double friction : {0.0, 0.5}) {
     const BoxOfSpheres start = compressed_box(friction, 150);
     std::vector<BodyState> solved;
-    for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg}) {
+    for (int method = 0; method < 3; ++method) {
       Scene scene = start.scene;
       StepOptions options;
-      options.nlgs.method = method;
+      options.nlgs.method = method == 1 ? SweepMethod::nncg : SweepMethod::gauss_seidel;
+      options.nlgs.subspace_every = method == 2 ? 5 : 0;
       options.nlgs.tolerance = 1e-12;
       options.nlgs.max_sweeps = 100000;
       MoreauJean stepper(scene, options);
       const StepReport report = stepper.step();
-      ASSERT_TRUE(report.converged) << friction << " " << int(method);
+      ASSERT_TRUE(report.converged) << friction << " " << method;
+      ASSERT_GT(report.sweeps, 10) << "the subspace steps ran";
       EXPECT_LT(report.natural_residual, 1e-12);
       solved.push_back(scene.state);
     }
