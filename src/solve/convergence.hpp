@@ -30,6 +30,7 @@ enum class ConvergenceNorm { quad, maxm };
 //                 tolerance, beyond the packings' scatter, so it is not the default
 //                 (docs/benchmarks.md). Over-relaxed and symmetric sweeps were
 //                 measured too and lost (same page).
+// gauss_seidel may add subspace steps (subspace_every below).
 enum class SweepMethod { gauss_seidel, nncg };
 
 struct NlgsOptions {
