@@ -149,20 +149,23 @@ Vec3 Nlgs::local_velocity(const SweepRow& row) const {
   return velocity;
 }
 
-// P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P); a body
-// impulses do not move is left alone (threads share the walls).
-void Nlgs::apply(const SweepRow& row, const Vec3& world) {
+// P = F r on body b, -P on body a:  v += M^-1 P,  omega += I^-1 (l x P), into the
+// given velocities; a body impulses do not move is left alone (threads share the walls).
+void Nlgs::push(const SweepRow& row, const Vec3& world, std::vector<Vec3>& velocity,
+                std::vector<Vec3>& angular_velocity) const {
   const auto a = static_cast<std::size_t>(row.body_a);
   const auto b = static_cast<std::size_t>(row.body_b);
   if (moves_[b]) {
-    velocity_[b] += inverse_mass_[b] * world;
-    angular_velocity_[b] += inverse_inertia_[b] * row.lever_b.cross(world);
+    velocity[b] += inverse_mass_[b] * world;
+    angular_velocity[b] += inverse_inertia_[b] * row.lever_b.cross(world);
   }
   if (moves_[a]) {
-    velocity_[a] -= inverse_mass_[a] * world;
-    angular_velocity_[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
+    velocity[a] -= inverse_mass_[a] * world;
+    angular_velocity[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
   }
 }
+
+void Nlgs::apply(const SweepRow& row, const Vec3& world) { push(row, world, velocity_, angular_velocity_); }
 
 // The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
 // over the rows, then with nncg the conjugate step. The test is taken on the
@@ -420,17 +423,7 @@ void Nlgs::free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3
   product_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
   for (int index : free_rows_) {
     const SweepRow& row = rows_[std::size_t(index)];
-    const Vec3 world = row.frame * direction[std::size_t(index)];
-    const auto a = static_cast<std::size_t>(row.body_a);
-    const auto b = static_cast<std::size_t>(row.body_b);
-    if (moves_[b]) {
-      product_velocity_[b] += inverse_mass_[b] * world;
-      product_angular_velocity_[b] += inverse_inertia_[b] * row.lever_b.cross(world);
-    }
-    if (moves_[a]) {
-      product_velocity_[a] -= inverse_mass_[a] * world;
-      product_angular_velocity_[a] -= inverse_inertia_[a] * row.lever_a.cross(world);
-    }
+    push(row, row.frame * direction[std::size_t(index)], product_velocity_, product_angular_velocity_);
   }
   for (int index : free_rows_) {
     const auto k = std::size_t(index);

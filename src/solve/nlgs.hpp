@@ -109,7 +109,9 @@ class Nlgs {
   Vec3 precondition(std::size_t row, const Vec3& residual) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
   Vec3 local_velocity(const SweepRow& row) const;
-  void apply(const SweepRow& row, const Vec3& world_impulse);  // P on body b, -P on a
+  void push(const SweepRow& row, const Vec3& world_impulse, std::vector<Vec3>& velocity,
+            std::vector<Vec3>& angular_velocity) const;  // P on body b, -P on a, into the velocities given
+  void apply(const SweepRow& row, const Vec3& world_impulse);  // push into the bodies' velocities
 
   // per solver body [bodies], numbered slab after slab, then the bodies no slab holds
   std::vector<int> scene_body_;        // its index in the scene
