@@ -14,7 +14,8 @@ results/<study>/ is compared byte for byte with the reference's.
 Not compared, and why: logs/ and benchmarks/ (wall times, and a killed job's log is
 its rerun's), tradeoff/tradeoff.{csv,md} and tradeoff/pareto.{png,pdf} (the trade
 study's costs are measured wall times), tradeoff/extremes.md and report.html (they
-embed measured times); tradeoff/extremes.csv is compared without its wall_s column. Every
+embed measured times); tradeoff/extremes.csv is compared without its wall_s column, and
+tradeoff/effects.csv without its wall_s and shear_s_per_strain (measured costs). Every
 other file must be identical: HDF5 files carry no time stamps, figures no creation
 date, the program is deterministic for a fixed seed and thread count.
 
@@ -43,21 +44,21 @@ ROOT = Path(__file__).resolve().parents[1]
 NOT_COMPARED = (re.compile(r"^(logs|benchmarks)/"),
                 re.compile(r"^tradeoff/(tradeoff\.(csv|md)|pareto\.(png|pdf)|extremes\.md)$"),
                 re.compile(r"^report\.html$"))
-# compared without their measured wall-time column
-TIMED_COLUMNS = {"tradeoff/extremes.csv": "wall_s"}
+# compared without their columns of measured wall times
+TIMED_COLUMNS = {"tradeoff/extremes.csv": ("wall_s",), "tradeoff/effects.csv": ("wall_s", "shear_s_per_strain")}
 
 
-def without_column(text, column):
-    """A CSV's text (comment lines kept) with one column removed."""
-    lines, index = [], None
+def without_columns(text, columns):
+    """A CSV's text (comment lines kept) without the named columns."""
+    lines, kept = [], None
     for line in text.splitlines():
         if line.startswith("#"):
             lines.append(line)
             continue
         fields = next(csv.reader([line]))
-        if index is None:
-            index = fields.index(column)
-        lines.append(",".join(fields[:index] + fields[index + 1:]))
+        if kept is None:
+            kept = [index for index, name in enumerate(fields) if name not in columns]
+        lines.append(",".join(fields[index] for index in kept))
     return "\n".join(lines)
 
 
@@ -73,7 +74,7 @@ def digests(folder):
         if path.is_file() and not any(pattern.search(relative) for pattern in NOT_COMPARED):
             content = path.read_bytes()
             if relative in TIMED_COLUMNS:
-                content = without_column(content.decode(), TIMED_COLUMNS[relative]).encode()
+                content = without_columns(content.decode(), TIMED_COLUMNS[relative]).encode()
             found[relative] = hashlib.sha256(content).hexdigest()
     return found
 
