@@ -55,7 +55,7 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
                      "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
                      "normal impulses of the others that are closed), the sweeps then repairing what it changed "
                      "(subspace minimisation after Silcowitz et al. 2010); 0: never. On the default study's shear "
-                     "steps, 10 reached Gauss-Seidel's residual 1.5x (spheres) and 2x (polyhedra) faster on one "
+                     "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
                      "thread (docs/benchmarks.md); its whole shears are not compared yet")
       ->check(in_range(0, 100000000))
       ->capture_default_str();

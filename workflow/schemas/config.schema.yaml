@@ -290,7 +290,7 @@ properties:
         description: >-
           every this many NLGS sweeps, one conjugate-gradient solve of the sticking contacts (and of the
           normal impulses of the other closed ones), repaired by the sweeps that follow (subspace
-          minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.5x (spheres) and 2x
+          minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.4x (spheres) and 2.1x
           (polyhedra) faster on the default study's shear steps, one thread; whole shears not compared
           yet (docs/benchmarks.md)
       subspace_iterations:
