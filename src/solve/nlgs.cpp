@@ -364,32 +364,23 @@ void Nlgs::subspace_step(int iterations) {
   subspace_preconditioned_.assign(rows, Vec3::Zero());
   subspace_direction_.assign(rows, Vec3::Zero());
   subspace_product_.assign(rows, Vec3::Zero());
-  // the residual -U_F, its preconditioned form z and the first direction p = z
+  // the residual -U_F and its preconditioned form z
   double residual_dot = 0;
   for (int index : free_rows_) {
     const auto k = std::size_t(index);
-    const SweepRow& row = rows_[k];
-    subspace_residual_[k] = -free_mask_[k].cwiseProduct(local_velocity(row));
+    subspace_residual_[k] = -free_mask_[k].cwiseProduct(local_velocity(rows_[k]));
     subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
-    subspace_direction_[k] = subspace_preconditioned_[k];
     residual_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
   }
   // stop once the residual is rounding, or the direction all but in W's null space
   // (the redundant points' self-equilibrated impulses): either would make alpha
   // rounding over rounding, and a step that the projection turns into a real push
   const double first_dot = residual_dot;
+  double beta = 0;  // the first direction is z
   for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
-    free_set_product(subspace_direction_, subspace_product_);
-    double curvature = 0;
-    double own_curvature = 0;  // p^T diag(W_kk) p: what p would cost if its rows did not interact
-    for (int index : free_rows_) {
-      const auto k = std::size_t(index);
-      const Vec3& direction = subspace_direction_[k];
-      curvature += direction.dot(subspace_product_[k]);
-      own_curvature += direction.dot(free_mask_[k].cwiseProduct(rows_[k].delassus * direction));
-    }
-    if (!(curvature > 1e-10 * own_curvature)) break;
-    const double alpha = residual_dot / curvature;
+    const Curvature curvature = conjugate_product(beta);
+    if (!(curvature.along > 1e-10 * curvature.own)) break;
+    const double alpha = residual_dot / curvature.along;
     double next_dot = 0;
     for (int index : free_rows_) {
       const auto k = std::size_t(index);
@@ -398,12 +389,8 @@ void Nlgs::subspace_step(int iterations) {
       subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
       next_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
     }
-    const double beta = next_dot / residual_dot;
+    beta = next_dot / residual_dot;
     residual_dot = next_dot;
-    for (int index : free_rows_) {
-      const auto k = std::size_t(index);
-      subspace_direction_[k] = subspace_preconditioned_[k] + beta * subspace_direction_[k];
-    }
   }
   // project, and move the bodies by what changed
   for (int index : free_rows_) {
@@ -416,15 +403,20 @@ void Nlgs::subspace_step(int iterations) {
   }
 }
 
-// product = (W direction) on the free components of the free rows: the bodies'
-// velocity change M^-1 H direction, then each row's local part of it.
-void Nlgs::free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3>& product) {
+// The next direction p = z + beta p, and its product q = W p on the free components
+// of the free rows (the bodies' velocity change M^-1 H p, then each row's local part
+// of it), with p^T q and p^T diag(W_kk) p (what p would cost if its rows did not
+// interact), each in one pass.
+Nlgs::Curvature Nlgs::conjugate_product(double beta) {
   product_velocity_.assign(velocity_.size(), Vec3::Zero());
   product_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
   for (int index : free_rows_) {
-    const SweepRow& row = rows_[std::size_t(index)];
-    push(row, row.frame * direction[std::size_t(index)], product_velocity_, product_angular_velocity_);
+    const auto k = std::size_t(index);
+    const SweepRow& row = rows_[k];
+    subspace_direction_[k] = subspace_preconditioned_[k] + beta * subspace_direction_[k];
+    push(row, row.frame * subspace_direction_[k], product_velocity_, product_angular_velocity_);
   }
+  Curvature curvature;
   for (int index : free_rows_) {
     const auto k = std::size_t(index);
     const SweepRow& row = rows_[k];
@@ -432,8 +424,12 @@ void Nlgs::free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3
     const auto b = static_cast<std::size_t>(row.body_b);
     const Vec3 relative = product_velocity_[b] + product_angular_velocity_[b].cross(row.lever_b) -
                           product_velocity_[a] - product_angular_velocity_[a].cross(row.lever_a);
-    product[k] = free_mask_[k].cwiseProduct(row.frame.transpose() * relative);
+    subspace_product_[k] = free_mask_[k].cwiseProduct(row.frame.transpose() * relative);
+    const Vec3& direction = subspace_direction_[k];
+    curvature.along += direction.dot(subspace_product_[k]);
+    curvature.own += direction.dot(free_mask_[k].cwiseProduct(row.delassus * direction));
   }
+  return curvature;
 }
 
 // The row's own block inverted on its free components: W_kk^-1 for a sticking

@@ -104,8 +104,12 @@ class Nlgs {
   SweepChange sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local);
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
   void conjugate_bodies(const ConjugateStep& conjugate);
+  struct Curvature {
+    double along = 0;  // p^T W p
+    double own = 0;    // p^T diag(W_kk) p
+  };
   void subspace_step(int iterations);
-  void free_set_product(const std::vector<Vec3>& direction, std::vector<Vec3>& product);
+  Curvature conjugate_product(double beta);
   Vec3 precondition(std::size_t row, const Vec3& residual) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
   Vec3 local_velocity(const SweepRow& row) const;
