@@ -216,26 +216,27 @@ def mean_of(rows, name):
     return float(np.mean(values)) if values else None
 
 
-def knob_effects(rows):
+def knob_effects(rows, empty_errors):
     """One row per (sample, knob, value) but the reference: its runs, its mean cost and
-    each EFFECT_METRICS' paired effect against the reference; the effects are empty
-    for a sample whose errors are (add_errors)."""
-    groups = {}
+    each EFFECT_METRICS' paired effect against the reference; empty effects for the
+    samples of empty_errors (add_errors: too few finished references)."""
+    references, groups = {}, {}
     for row in rows:
-        if row["knob"] != REFERENCE:
+        if row["knob"] == REFERENCE:
+            if row["finished"]:
+                references.setdefault(row["sample"], {})[str(row["seed"])] = row
+        else:
             groups.setdefault((row["sample"], row["knob"], str(row["value"])), []).append(row)
     effects = []
     for (sample, knob, value), members in groups.items():
-        references = {str(row["seed"]): row for row in rows
-                      if row["sample"] == sample and row["knob"] == REFERENCE and row["finished"]}
+        by_seed = {} if sample in empty_errors else references.get(sample, {})
         finished = [row for row in members if row["finished"]]
-        paired = [row for row in finished if str(row["seed"]) in references
-                  and row[f"{EFFECT_METRICS[0]}_noise"] is not None]
+        paired = [row for row in finished if str(row["seed"]) in by_seed]
         effect = dict(sample=sample, knob=knob, value=value, runs=len(members), finished=len(finished),
                       seeds=len(paired), **{name: mean_of(finished, name) for name in
                                             ("wall_s", "shear_s_per_strain", "median_sweeps")})
         for metric in EFFECT_METRICS:
-            differences = [row[metric] - references[str(row["seed"])][metric] for row in paired]
+            differences = [row[metric] - by_seed[str(row["seed"])][metric] for row in paired]
             noise = paired[0][f"{metric}_noise"] if paired else None
             effect.update(zip((f"{metric}_effect", f"{metric}_ci", f"{metric}_resolved"),
                               paired_effect(differences, noise)))
@@ -424,7 +425,7 @@ def main(argv=None):
                   "critical state": f"mean over eps_q >= {args.critical_fraction:g} * max eps_q",
                   "error": "metric - mean of the sample's finished reference runs; noise: their sample standard "
                            "deviation"}
-    effects = knob_effects(rows)
+    effects = knob_effects(rows, empty_errors)
     write_text(args.csv, to_csv(rows, columns(), provenance))
     write_text(args.effects, to_csv(effects, effect_columns(), provenance))
     write_text(args.markdown, to_markdown(rows, effects, args.study, provenance, empty_errors))
