@@ -359,11 +359,12 @@ void Nlgs::subspace_step(int iterations) {
     free_rows_.push_back(int(k));
   }
   if (free_rows_.empty()) return;
+  // dr and p accumulate from 0; r, z and W p are written on the free rows before they are read
   subspace_step_.assign(rows, Vec3::Zero());
-  subspace_residual_.assign(rows, Vec3::Zero());
-  subspace_preconditioned_.assign(rows, Vec3::Zero());
   subspace_direction_.assign(rows, Vec3::Zero());
-  subspace_product_.assign(rows, Vec3::Zero());
+  subspace_residual_.resize(rows);
+  subspace_preconditioned_.resize(rows);
+  subspace_product_.resize(rows);
   // the residual -U_F and its preconditioned form z
   double residual_dot = 0;
   for (int index : free_rows_) {
