@@ -26,7 +26,7 @@ NOISE = "critical_q_over_p_noise"
 EFFECT = "critical_q_over_p_effect"
 CI = "critical_q_over_p_ci"
 COLUMNS = ["sample", "knob", "value", "seed", "finished", "wall_s", ERROR, NOISE]
-EFFECT_COLUMNS = ["sample", "knob", "value", "seeds", "wall_s", EFFECT, CI]
+EFFECT_COLUMNS = ["sample", "knob", "value", "wall_s", EFFECT, CI]
 SPECIAL = ("reference", "default", "preset")
 
 
