@@ -54,7 +54,7 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--subspace-every", flags.step.nlgs.subspace_every,
                      "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
                      "normal impulses of the others that are closed), the sweeps then repairing what it changed "
-                     "(subspace minimisation after Silcowitz et al. 2010); 0: never. On the default study's shear "
+                     "(subspace minimisation after Silcowitz et al. 2010); 0: never; gauss_seidel sweeps only. On the default study's shear "
                      "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
                      "thread (docs/benchmarks.md); its whole shears are not compared yet")
       ->check(in_range(0, 100000000))
@@ -99,9 +99,6 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
 StepOptions resolved_step_options(const SteppingFlags& flags) {
   StepOptions options = flags.step;
   options.nlgs.method = flags.sweep_method == "gauss_seidel" ? SweepMethod::gauss_seidel : SweepMethod::nncg;
-  if (options.nlgs.method == SweepMethod::nncg && options.nlgs.subspace_every > 0)
-    throw std::invalid_argument("--subspace-every runs with --sweep-method gauss_seidel only (nncg's conjugate "
-                                "directions would count the subspace step's change as a sweep's)");
   if (flags.gravity.size() == 1) {
     options.gravity = Vec3(0, 0, -flags.gravity[0]);
   } else if (flags.gravity.size() == 3) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace polyshear {
 
@@ -172,10 +173,13 @@ void Nlgs::apply(const SweepRow& row, const Vec3& world) { push(row, world, velo
 // Gauss-Seidel change alone, and a step ends on a sweep, with every impulse in its
 // cone.
 NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>* trace) {
+  const bool conjugate_gradients = options.method == SweepMethod::nncg;
+  if (conjugate_gradients && options.subspace_every > 0)
+    throw std::invalid_argument("subspace steps (subspace_every) run with gauss_seidel sweeps only: nncg's "
+                                "conjugate directions would count a subspace step's change as a sweep's");
   NlgsReport report;
   if (trace != nullptr) trace->clear();
   if (rows_.empty()) return report;
-  const bool conjugate_gradients = options.method == SweepMethod::nncg;
   if (conjugate_gradients) {
     sweep_change_.assign(rows_.size(), Vec3::Zero());
     direction_.assign(rows_.size(), Vec3::Zero());
@@ -203,8 +207,7 @@ NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>*
       report.converged = true;
       break;
     }
-    // not with nncg: its conjugate directions would take the subspace step's change for a sweep's
-    if (!conjugate_gradients && options.subspace_every > 0 && sweep_count % options.subspace_every == 0 &&
+    if (options.subspace_every > 0 && sweep_count % options.subspace_every == 0 &&
         sweep_count < options.max_sweeps)
       subspace_step(options.subspace_iterations);
     if (conjugate_gradients && sweep_count < options.max_sweeps) {

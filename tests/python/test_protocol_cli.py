@@ -309,5 +309,5 @@ def test_the_subspace_solve_is_recorded_when_on_and_refused_with_nncg(compressed
     assert settings["subspace"]["subspace_every"] == 10 and settings["subspace"]["subspace_iterations"] == 7
     refused = subprocess.run(shear_command(compressed, compressed / "refused.h5", 10)
                              + ["--sweep-method", "nncg", "--subspace-every", "10"], capture_output=True, text=True)
-    assert refused.returncode != 0 and "--subspace-every runs with --sweep-method gauss_seidel only" in refused.stderr
+    assert refused.returncode != 0 and "subspace steps (subspace_every) run with gauss_seidel sweeps only" in refused.stderr
     assert not (compressed / "refused.h5").exists()

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "engine_scenes.hpp"
 #include "solve/friction_contact.hpp"
@@ -84,6 +85,17 @@ TEST(SweepMethods, FindTheSameVelocities) {
         EXPECT_LT((solved[k].velocity[body] - solved[0].velocity[body]).norm(), 1e-8 * fastest)
             << friction << " body " << body;
   }
+}
+
+// NNCG's conjugate directions would take a subspace step's change for a sweep's:
+// the pair is refused by the solver itself, whoever calls it.
+TEST(SweepMethods, RefuseSubspaceStepsUnderNncg) {
+  BoxOfSpheres box = compressed_box(0.5, 10);
+  StepOptions options;
+  options.nlgs.method = SweepMethod::nncg;
+  options.nlgs.subspace_every = 10;
+  MoreauJean stepper(box.scene, options);
+  EXPECT_THROW(stepper.step(), std::invalid_argument);
 }
 
 }  // namespace
