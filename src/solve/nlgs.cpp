@@ -137,15 +137,31 @@ void Nlgs::scatter(std::vector<ContactRow>& rows, BodyState& state) const {
   }
 }
 
-Vec3 Nlgs::point_velocity(int body, const Vec3& lever) const {
+namespace {
+
+// v + w x l at a body's point, for the velocities given
+Vec3 velocity_at(const std::vector<Vec3>& velocity, const std::vector<Vec3>& angular_velocity, int body,
+                 const Vec3& lever) {
   const auto b = static_cast<std::size_t>(body);
-  return velocity_[b] + angular_velocity_[b].cross(lever);
+  return velocity[b] + angular_velocity[b].cross(lever);
+}
+
+// F^T (v_b + w_b x l_b - v_a - w_a x l_a): the row's relative velocity in its frame
+Vec3 relative_velocity(const SweepRow& row, const std::vector<Vec3>& velocity,
+                       const std::vector<Vec3>& angular_velocity) {
+  return row.frame.transpose() * (velocity_at(velocity, angular_velocity, row.body_b, row.lever_b) -
+                                  velocity_at(velocity, angular_velocity, row.body_a, row.lever_a));
+}
+
+}  // namespace
+
+Vec3 Nlgs::point_velocity(int body, const Vec3& lever) const {
+  return velocity_at(velocity_, angular_velocity_, body, lever);
 }
 
 // U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) + b e_n, at the bodies' velocities now
 Vec3 Nlgs::local_velocity(const SweepRow& row) const {
-  Vec3 velocity =
-      row.frame.transpose() * (point_velocity(row.body_b, row.lever_b) - point_velocity(row.body_a, row.lever_a));
+  Vec3 velocity = relative_velocity(row, velocity_, angular_velocity_);
   velocity[0] += row.bias;
   return velocity;
 }
@@ -424,11 +440,8 @@ Nlgs::Curvature Nlgs::conjugate_product(double beta) {
   for (int index : free_rows_) {
     const auto k = std::size_t(index);
     const SweepRow& row = rows_[k];
-    const auto a = static_cast<std::size_t>(row.body_a);
-    const auto b = static_cast<std::size_t>(row.body_b);
-    const Vec3 relative = product_velocity_[b] + product_angular_velocity_[b].cross(row.lever_b) -
-                          product_velocity_[a] - product_angular_velocity_[a].cross(row.lever_a);
-    subspace_product_[k] = free_mask_[k].cwiseProduct(row.frame.transpose() * relative);
+    subspace_product_[k] =
+        free_mask_[k].cwiseProduct(relative_velocity(row, product_velocity_, product_angular_velocity_));
     const Vec3& direction = subspace_direction_[k];
     curvature.along += direction.dot(subspace_product_[k]);
     curvature.own += direction.dot(free_mask_[k].cwiseProduct(row.delassus * direction));
