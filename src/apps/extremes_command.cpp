@@ -15,6 +15,7 @@
 #include "io/h5.hpp"
 #include "io/provenance.hpp"
 #include "protocol/extremes.hpp"
+#include "solve/nlgs.hpp"
 
 namespace polyshear::apps {
 namespace {
@@ -27,6 +28,7 @@ struct ExtremesOptions {
   int threads = 1;
   std::uint64_t seed = extremes_seed;
   std::string sweep_method = "gauss_seidel";
+  SweepChoice sweeps;
   std::string config = "{}";
 };
 
@@ -118,13 +120,18 @@ std::vector<ExtremeCase> selected_cases(const ExtremesOptions& options) {
 void run_extremes(const ExtremesOptions& options, const Invocation& invocation) {
   omp_set_num_threads(options.threads);
   const std::vector<ExtremeCase> cases = selected_cases(options);
+  SweepChoice sweeps = options.sweeps;
+  sweeps.method = options.sweep_method == "nncg" ? SweepMethod::nncg : SweepMethod::gauss_seidel;
+  NlgsOptions asked;
+  asked.method = sweeps.method;
+  asked.subspace_every = sweeps.subspace_every;
+  require_runnable(asked);
   Progress progress("extremes", 0);
   std::vector<ExtremeRow> rows;
   for (const ExtremeCase& extreme : cases) {
     const double done = double(rows.size()) / double(cases.size());
     progress.report(extreme.scene + " " + extreme.parameter + " = " + number(extreme.value), done, true);
-    rows.push_back(run_extreme_case(extreme, options.sweep_method == "nncg" ? SweepMethod::nncg
-                                                                             : SweepMethod::gauss_seidel));
+    rows.push_back(run_extreme_case(extreme, sweeps));
     const ExtremeRow& row = rows.back();
     if (!row.finished) spdlog::warn("{} {} = {}: did not finish: {}", row.scene, row.parameter, row.value, row.note);
   }
@@ -154,6 +161,14 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
   command->add_option("--threads,-j", options->threads, "threads")->check(in_range(1, 256))->capture_default_str();
   command->add_option("--sweep-method", options->sweep_method, "how the NLGS combines its sweeps (as in shear)")
       ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
+      ->capture_default_str();
+  command->add_option("--subspace-every", options->sweeps.subspace_every,
+                      "a subspace step every this many sweeps, 0: never (as in shear)")
+      ->check(in_range(0, 100000000))
+      ->capture_default_str();
+  command->add_option("--subspace-iterations", options->sweeps.subspace_iterations,
+                      "conjugate-gradient products of each subspace step (as in shear)")
+      ->check(in_range(1, 100000))
       ->capture_default_str();
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_extremes(*options, invocation); });

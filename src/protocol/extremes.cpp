@@ -396,7 +396,7 @@ std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed) {
   return cases;
 }
 
-ExtremeRow run_extreme_case(const ExtremeCase& extreme, SweepMethod method) {
+ExtremeRow run_extreme_case(const ExtremeCase& extreme, const SweepChoice& sweeps) {
   ExtremeRow row;
   row.scene = extreme.scene;
   row.parameter = extreme.parameter;
@@ -404,7 +404,9 @@ ExtremeRow run_extreme_case(const ExtremeCase& extreme, SweepMethod method) {
   const auto start = std::chrono::steady_clock::now();
   try {
     ExtremeSetup setup = extreme.build();
-    setup.options.nlgs.method = method;
+    setup.options.nlgs.method = sweeps.method;
+    setup.options.nlgs.subspace_every = sweeps.subspace_every;
+    setup.options.nlgs.subspace_iterations = sweeps.subspace_iterations;
     row.bodies = setup.packing.particles;
     run_and_measure(setup, row);
     row.finished = true;

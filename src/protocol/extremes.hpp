@@ -92,9 +92,17 @@ struct ExtremeRow {
 // measure belongs to the scene or to one run of it (docs/extremes.md, item 2).
 std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed = extremes_seed);
 
-// Builds and runs one case, its NLGS combining the sweeps by `method`. A failure of
-// the scene (non-finite state, an exception from the engine) is recorded in the row,
-// not thrown.
-ExtremeRow run_extreme_case(const ExtremeCase& extreme, SweepMethod method = SweepMethod::gauss_seidel);
+// How every scene's NLGS combines its sweeps (convergence.hpp); the rest of the
+// stepping is the scene's own.
+struct SweepChoice {
+  SweepMethod method = SweepMethod::gauss_seidel;
+  int subspace_every = 0;
+  int subspace_iterations = 10;
+};
+
+// Builds and runs one case, its NLGS combining the sweeps as `sweeps` says. A failure
+// of the scene (non-finite state, an exception from the engine) is recorded in the
+// row, not thrown.
+ExtremeRow run_extreme_case(const ExtremeCase& extreme, const SweepChoice& sweeps = {});
 
 }  // namespace polyshear

@@ -41,6 +41,18 @@ def test_the_sweep_method_is_a_flag_and_recorded(polyshear, tmp_path):
     assert not (tmp_path / "y.csv").exists()
 
 
+def test_the_subspace_steps_are_flags_recorded_and_refused_under_nncg(polyshear, tmp_path):
+    polyshear("extremes", "--only", "friction", "--steps-scale", 0.01, "--subspace-every", 5,
+              "--subspace-iterations", 4, "-o", tmp_path / "x.csv")
+    table = pd.read_csv(tmp_path / "x.csv", comment="#")
+    assert table.finished.all() and not table.nan.any()
+    assert "--subspace-every 5 --subspace-iterations 4" in provenance_of_csv(tmp_path / "x.csv")["command"]
+    refused = polyshear("extremes", "--sweep-method", "nncg", "--subspace-every", 5, "-o", tmp_path / "y.csv",
+                        check=False)
+    assert refused.returncode != 0 and "gauss_seidel sweeps only" in refused.stderr
+    assert not (tmp_path / "y.csv").exists()
+
+
 def test_the_seed_is_a_flag_and_recorded(polyshear, tmp_path):
     rows = {}
     for seed in (2009, 7):

@@ -123,10 +123,15 @@ def physics_flags(physics):
         f" --class-tolerance {physics['class_tolerance']}"
         f" --wall-speed-limit {physics['wall_speed_limit']} --margin {margin}"
         f" --overlap-allowance {physics['overlap_allowance']}"
-        # only when on, so that turning it on reruns what it changes and nothing else
-        + (f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
-           if physics["subspace_every"] > 0 else "")
+        + subspace_flags(physics)
     )
+
+
+def subspace_flags(physics):
+    """The subspace-step flags, only when on, so that turning it on reruns what it changes and nothing else."""
+    if physics["subspace_every"] == 0:
+        return ""
+    return f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
 
 
 def deposit_shapes(wildcards):

@@ -16,6 +16,7 @@ rule extremes_table:
         program=POLYSHEAR,
         steps_scale=EXTREMES["steps_scale"],
         sweep_method=config["physics"]["sweep_method"],
+        subspace=subspace_flags(config["physics"]),
     log:
         f"{LOGS}/extremes_table.log",
     benchmark:
@@ -25,7 +26,7 @@ rule extremes_table:
         "../envs/polyshear.yaml"
     shell:
         "{params.program} extremes --steps-scale {params.steps_scale} --threads {threads}"
-        " --sweep-method {params.sweep_method}"
+        " --sweep-method {params.sweep_method}{params.subspace}"
         " -o {output.csv} --markdown {output.markdown} > {log} 2>&1"
 
 

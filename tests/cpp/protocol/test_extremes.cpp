@@ -55,11 +55,21 @@ TEST(Extremes, ACompressionFinishesWithRealMeasures) {
 // equals the wall stress. The first step starts cold: stopped at the relative sweep
 // change 1.666e-4, it leaves a velocity error that settles the lattice once, by
 // about 1e-6 d (as the column of spheres in test_packings); warm start keeps it.
+// The same with a subspace step every 3 sweeps: the sweep choice reaches the scene.
 TEST(Extremes, SimpleCubicLatticeBalancesTheWallsAtOnce) {
-  const ExtremeRow row = run_extreme_case(case_named("simple_cubic"));
-  expect_real_measures(row);
-  EXPECT_LT(row.stress_residual, 1e-3);
-  EXPECT_LT(row.max_overlap_over_d, 1e-5);
+  for (const SweepChoice& sweeps : {SweepChoice{}, SweepChoice{SweepMethod::gauss_seidel, 3, 10}}) {
+    const ExtremeRow row = run_extreme_case(case_named("simple_cubic"), sweeps);
+    expect_real_measures(row);
+    EXPECT_LT(row.stress_residual, 1e-3) << sweeps.subspace_every;
+    EXPECT_LT(row.max_overlap_over_d, 1e-5) << sweeps.subspace_every;
+  }
+}
+
+// The solver's own refusal of subspace steps under nncg is a row's note, not a crash.
+TEST(Extremes, SubspaceStepsUnderNncgAreARowsFailure) {
+  const ExtremeRow row = run_extreme_case(case_named("simple_cubic"), SweepChoice{SweepMethod::nncg, 10, 10});
+  EXPECT_FALSE(row.finished);
+  EXPECT_NE(row.note.find("gauss_seidel sweeps only"), std::string::npos) << row.note;
 }
 
 // Three cubes face on face on a floor: the floor carries their weight and the
