@@ -291,7 +291,8 @@ properties:
           every this many NLGS sweeps, one conjugate-gradient solve of the sticking contacts (and of the
           normal impulses of the other closed ones), repaired by the sweeps that follow (subspace
           minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.4x (spheres) and 2.1x
-          (polyhedra) faster on the default study's shear steps, one thread; whole shears not compared
+          (polyhedra) faster on the default study's shear steps, one thread; whole shears of 1000
+          spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; polyhedra not compared
           yet (docs/benchmarks.md)
       subspace_iterations:
         type: integer
