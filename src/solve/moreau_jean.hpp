@@ -150,6 +150,8 @@ class MoreauJean {
   // where u_i is the local relative velocity the bodies have now. It equals
   // natural_map_residual(contact_problem(), impulses).relative_to_one_plus_q.
   double natural_map_residual() const { return nlgs_.natural_map_residual(); }
+  // the row groups the last step's sweeps ran in (1: one, serial; Nlgs::gather)
+  int solver_groups() const { return nlgs_.groups(); }
 
   // Benchmarks: while `trace` is set, every solve appends one point per sweep
   // (it is cleared at each step's start); the residual's own cost is not timed.

@@ -276,21 +276,39 @@ void Nlgs::conjugate_bodies(const ConjugateStep& conjugate) {
   }
 }
 
-// The groups phase after phase, each phase's on the threads, the stopping test's
-// sums merged in group order.
-SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local) {
+// Work on every group that moves bodies: phase after phase, the groups of a phase
+// (no two share a moving body) on the threads, then the serial group.
+template <class GroupWork>
+void Nlgs::for_groups_by_phase(const GroupWork& work) {
   const int groups = this->groups();
-  if (groups == 1) return sweep_group(0, conjugate, local);
+  if (groups == 1) {
+    work(0);
+    return;
+  }
 #pragma omp parallel
   {
     for (int phase = 0; phase < 3; ++phase) {
 #pragma omp for schedule(dynamic, 1)
       for (int group = phase_start_[std::size_t(phase)]; group < phase_start_[std::size_t(phase) + 1]; ++group)
-        group_change_[std::size_t(group)] = sweep_group(group, conjugate, local);
+        work(group);
     }
 #pragma omp single
-    group_change_[std::size_t(groups - 1)] = sweep_group(groups - 1, conjugate, local);
+    work(groups - 1);
   }
+}
+
+// Work on every group that only reads the bodies: all groups at once.
+template <class GroupWork>
+void Nlgs::for_groups(const GroupWork& work) {
+  const int groups = this->groups();
+#pragma omp parallel for schedule(dynamic, 1) if (groups > 1)
+  for (int group = 0; group < groups; ++group) work(group);
+}
+
+// The groups on the threads, the stopping test's sums merged in group order.
+SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local) {
+  if (groups() == 1) return sweep_group(0, conjugate, local);
+  for_groups_by_phase([&](int group) { group_change_[std::size_t(group)] = sweep_group(group, conjugate, local); });
   SweepChange change;
   for (const SweepChange& group_change : group_change_) change.absorb(group_change);
   return change;
@@ -371,31 +389,44 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
 // sweeps that follow repair it locally, which a sweep does fast; what the step
 // removed is the smooth, packing-wide part, which sweeps remove slowly.
 void Nlgs::subspace_step(int iterations) {
-  const std::size_t rows = rows_.size();
-  free_mask_.assign(rows, Vec3::Zero());
+  // the free set, and each group's first free row (free_rows_ keeps the group order)
+  const int groups = this->groups();
+  free_mask_.assign(rows_.size(), Vec3::Zero());
   free_rows_.clear();
-  for (std::size_t k = 0; k < rows; ++k) {
-    const SweepRow& row = rows_[k];
-    if (!(row.impulse[0] > 0)) continue;
-    const bool sticks = row.friction > 0 && row.impulse.tail<2>().norm() < (1 - 1e-9) * row.friction * row.impulse[0];
-    free_mask_[k] = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
-    free_rows_.push_back(int(k));
+  free_start_.assign(std::size_t(groups) + 1, 0);
+  for (int group = 0; group < groups; ++group) {
+    free_start_[std::size_t(group)] = int(free_rows_.size());
+    for (int k = group_start_[std::size_t(group)]; k < group_start_[std::size_t(group) + 1]; ++k) {
+      const SweepRow& row = rows_[std::size_t(k)];
+      if (!(row.impulse[0] > 0)) continue;
+      const bool sticks =
+          row.friction > 0 && row.impulse.tail<2>().norm() < (1 - 1e-9) * row.friction * row.impulse[0];
+      free_mask_[std::size_t(k)] = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
+      free_rows_.push_back(k);
+    }
   }
+  free_start_[std::size_t(groups)] = int(free_rows_.size());
   if (free_rows_.empty()) return;
   // dr and p accumulate from 0; r, z and W p are written on the free rows before they are read
+  const std::size_t rows = rows_.size();
   subspace_step_.assign(rows, Vec3::Zero());
   subspace_direction_.assign(rows, Vec3::Zero());
   subspace_residual_.resize(rows);
   subspace_preconditioned_.resize(rows);
   subspace_product_.resize(rows);
+  group_dots_.resize(std::size_t(groups));
+  group_curvatures_.resize(std::size_t(groups));
   // the residual -U_F and its preconditioned form z
-  double residual_dot = 0;
-  for (int index : free_rows_) {
-    const auto k = std::size_t(index);
-    subspace_residual_[k] = -free_mask_[k].cwiseProduct(local_velocity(rows_[k]));
-    subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
-    residual_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
-  }
+  for_groups([&](int group) {
+    double dot = 0;
+    for_free_rows(group, [&](std::size_t k) {
+      subspace_residual_[k] = -free_mask_[k].cwiseProduct(local_velocity(rows_[k]));
+      subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
+      dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
+    });
+    group_dots_[std::size_t(group)] = dot;
+  });
+  double residual_dot = summed_dots();
   // stop once the residual is rounding, or the direction all but in W's null space
   // (the redundant points' self-equilibrated impulses): either would make alpha
   // rounding over rounding, and a step that the projection turns into a real push
@@ -405,26 +436,30 @@ void Nlgs::subspace_step(int iterations) {
     const Curvature curvature = conjugate_product(beta);
     if (!(curvature.along > 1e-10 * curvature.own)) break;
     const double alpha = residual_dot / curvature.along;
-    double next_dot = 0;
-    for (int index : free_rows_) {
-      const auto k = std::size_t(index);
-      subspace_step_[k] += alpha * subspace_direction_[k];
-      subspace_residual_[k] -= alpha * subspace_product_[k];
-      subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
-      next_dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
-    }
+    for_groups([&](int group) {
+      double dot = 0;
+      for_free_rows(group, [&](std::size_t k) {
+        subspace_step_[k] += alpha * subspace_direction_[k];
+        subspace_residual_[k] -= alpha * subspace_product_[k];
+        subspace_preconditioned_[k] = precondition(k, subspace_residual_[k]);
+        dot += subspace_residual_[k].dot(subspace_preconditioned_[k]);
+      });
+      group_dots_[std::size_t(group)] = dot;
+    });
+    const double next_dot = summed_dots();
     beta = next_dot / residual_dot;
     residual_dot = next_dot;
   }
   // project, and move the bodies by what changed
-  for (int index : free_rows_) {
-    const auto k = std::size_t(index);
-    SweepRow& row = rows_[k];
-    const Vec3 projected = project_on_cone(row.impulse + subspace_step_[k], row.friction);
-    subspace_step_[k] = projected - row.impulse;
-    if (!subspace_step_[k].isZero(0)) apply(row, row.frame * subspace_step_[k]);
-    row.impulse = projected;
-  }
+  for_groups_by_phase([&](int group) {
+    for_free_rows(group, [&](std::size_t k) {
+      SweepRow& row = rows_[k];
+      const Vec3 projected = project_on_cone(row.impulse + subspace_step_[k], row.friction);
+      subspace_step_[k] = projected - row.impulse;
+      if (!subspace_step_[k].isZero(0)) apply(row, row.frame * subspace_step_[k]);
+      row.impulse = projected;
+    });
+  });
 }
 
 // The next direction p = z + beta p, and its product q = W p on the free components
@@ -434,23 +469,37 @@ void Nlgs::subspace_step(int iterations) {
 Nlgs::Curvature Nlgs::conjugate_product(double beta) {
   product_velocity_.assign(velocity_.size(), Vec3::Zero());
   product_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
-  for (int index : free_rows_) {
-    const auto k = std::size_t(index);
-    const SweepRow& row = rows_[k];
-    subspace_direction_[k] = subspace_preconditioned_[k] + beta * subspace_direction_[k];
-    push(row, row.frame * subspace_direction_[k], product_velocity_, product_angular_velocity_);
+  for_groups_by_phase([&](int group) {
+    for_free_rows(group, [&](std::size_t k) {
+      const SweepRow& row = rows_[k];
+      subspace_direction_[k] = subspace_preconditioned_[k] + beta * subspace_direction_[k];
+      push(row, row.frame * subspace_direction_[k], product_velocity_, product_angular_velocity_);
+    });
+  });
+  for_groups([&](int group) {
+    Curvature curvature;
+    for_free_rows(group, [&](std::size_t k) {
+      const SweepRow& row = rows_[k];
+      subspace_product_[k] =
+          free_mask_[k].cwiseProduct(relative_velocity(row, product_velocity_, product_angular_velocity_));
+      const Vec3& direction = subspace_direction_[k];
+      curvature.along += direction.dot(subspace_product_[k]);
+      curvature.own += direction.dot(free_mask_[k].cwiseProduct(row.delassus * direction));
+    });
+    group_curvatures_[std::size_t(group)] = curvature;
+  });
+  Curvature sum;
+  for (const Curvature& group : group_curvatures_) {
+    sum.along += group.along;
+    sum.own += group.own;
   }
-  Curvature curvature;
-  for (int index : free_rows_) {
-    const auto k = std::size_t(index);
-    const SweepRow& row = rows_[k];
-    subspace_product_[k] =
-        free_mask_[k].cwiseProduct(relative_velocity(row, product_velocity_, product_angular_velocity_));
-    const Vec3& direction = subspace_direction_[k];
-    curvature.along += direction.dot(subspace_product_[k]);
-    curvature.own += direction.dot(free_mask_[k].cwiseProduct(row.delassus * direction));
-  }
-  return curvature;
+  return sum;
+}
+
+double Nlgs::summed_dots() const {
+  double sum = 0;
+  for (double group : group_dots_) sum += group;
+  return sum;
 }
 
 // The row's own block inverted on its free components: W_kk^-1 for a sticking

@@ -112,8 +112,19 @@ class Nlgs {
     double along = 0;  // p^T W p
     double own = 0;    // p^T diag(W_kk) p
   };
+  template <class GroupWork>
+  void for_groups_by_phase(const GroupWork& work);  // work(group) on the groups that move bodies
+  template <class GroupWork>
+  void for_groups(const GroupWork& work);  // work(group) on the groups that only read them
+  // work(row) on the group's free rows, in order
+  template <class RowWork>
+  void for_free_rows(int group, const RowWork& work) const {
+    for (int i = free_start_[std::size_t(group)]; i < free_start_[std::size_t(group) + 1]; ++i)
+      work(std::size_t(free_rows_[std::size_t(i)]));
+  }
   void subspace_step(int iterations);
   Curvature conjugate_product(double beta);
+  double summed_dots() const;
   Vec3 precondition(std::size_t row, const Vec3& residual) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
   Vec3 local_velocity(const SweepRow& row) const;
@@ -145,7 +156,11 @@ class Nlgs {
   // subspace: each row's free components (1: solved, 0: held), the free rows, the
   // conjugate-gradient vectors, and the body velocity change of a product
   std::vector<Vec3> free_mask_;
-  std::vector<int> free_rows_;
+  std::vector<int> free_rows_;         // group after group
+  std::vector<int> free_start_;        // [groups + 1] each group's first in free_rows_
+  // [groups] a pass's sums per group, added in group order (the same bits whatever the threads)
+  std::vector<double> group_dots_;
+  std::vector<Curvature> group_curvatures_;
   std::vector<Vec3> subspace_step_, subspace_residual_, subspace_preconditioned_, subspace_direction_,
       subspace_product_;
   std::vector<Vec3> product_velocity_;

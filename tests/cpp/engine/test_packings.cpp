@@ -149,22 +149,30 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<ExtremeCase>& param_info) { return std::string(param_info.param.name); });
 
 // 343 spheres: enough bodies and contact points for the stepper's loops to run in
-// parallel.
-std::uint64_t compressed_box_hash(int threads) {
+// parallel (the sweeps in slab groups); with subspace_every, subspace steps too.
+std::uint64_t compressed_box_hash(int threads, int subspace_every = 0) {
   omp_set_num_threads(threads);
   BoxOfSpheres box = testing::box_of_spheres(7, 0.0125, 0.5);
   testing::drive_all_walls(box, 1e4);
-  MoreauJean stepper(box.scene, StepOptions{});
+  StepOptions options;
+  options.nlgs.subspace_every = subspace_every;
+  MoreauJean stepper(box.scene, options);
   for (int step = 0; step < 120; ++step) stepper.step();
   EXPECT_GT(stepper.contact_rows().size(), 256U);
+  EXPECT_GT(stepper.solver_groups(), 1);
   return state_hash(box.scene.state);
 }
 
 TEST(Determinism, SameRunSameBitsWhateverTheThreads) {
   const int threads = omp_get_max_threads();
-  const std::uint64_t first = compressed_box_hash(1);
-  EXPECT_EQ(first, compressed_box_hash(1));
-  EXPECT_EQ(first, compressed_box_hash(2));
+  for (int subspace_every : {0, 5}) {
+    const std::uint64_t first = compressed_box_hash(1, subspace_every);
+    EXPECT_EQ(first, compressed_box_hash(1, subspace_every)) << subspace_every;
+    EXPECT_EQ(first, compressed_box_hash(2, subspace_every)) << subspace_every;
+    if (subspace_every > 0) {
+      EXPECT_NE(first, compressed_box_hash(1)) << "the subspace steps ran";
+    }
+  }
   omp_set_num_threads(threads);
 }
 
