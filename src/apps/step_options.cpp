@@ -91,7 +91,11 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
       ->check(in_range(1e-6, INFINITY))
       ->capture_default_str();
   add_contact_feature_flags(command, flags.step.polyhedra);
-  command.add_option("--threads,-j", flags.threads, "threads")->check(in_range(1, 256))->capture_default_str();
+  command.add_option("--threads,-j", flags.threads,
+                     "threads; beside other work on the same cores set OMP_WAIT_POLICY=passive, else a 2-thread "
+                     "solve can run 13x slower than a 1-thread one (docs/benchmarks.md)")
+      ->check(in_range(1, 256))
+      ->capture_default_str();
   command.add_option("--progress-every", flags.progress_interval, "seconds of wall time between progress lines")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
