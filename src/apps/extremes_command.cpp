@@ -123,8 +123,7 @@ void run_extremes(const ExtremesOptions& options, const Invocation& invocation) 
   SweepChoice sweeps = options.sweeps;
   sweeps.method = options.sweep_method == "nncg" ? SweepMethod::nncg : SweepMethod::gauss_seidel;
   NlgsOptions asked;
-  asked.method = sweeps.method;
-  asked.subspace_every = sweeps.subspace_every;
+  sweeps.apply_to(asked);
   require_runnable(asked);
   Progress progress("extremes", 0);
   std::vector<ExtremeRow> rows;

@@ -404,9 +404,7 @@ ExtremeRow run_extreme_case(const ExtremeCase& extreme, const SweepChoice& sweep
   const auto start = std::chrono::steady_clock::now();
   try {
     ExtremeSetup setup = extreme.build();
-    setup.options.nlgs.method = sweeps.method;
-    setup.options.nlgs.subspace_every = sweeps.subspace_every;
-    setup.options.nlgs.subspace_iterations = sweeps.subspace_iterations;
+    sweeps.apply_to(setup.options.nlgs);
     row.bodies = setup.packing.particles;
     run_and_measure(setup, row);
     row.finished = true;

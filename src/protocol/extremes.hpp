@@ -98,6 +98,11 @@ struct SweepChoice {
   SweepMethod method = SweepMethod::gauss_seidel;
   int subspace_every = 0;
   int subspace_iterations = 10;
+  void apply_to(NlgsOptions& options) const {
+    options.method = method;
+    options.subspace_every = subspace_every;
+    options.subspace_iterations = subspace_iterations;
+  }
 };
 
 // Builds and runs one case, its NLGS combining the sweeps as `sweeps` says. A failure

@@ -307,7 +307,6 @@ void Nlgs::for_groups(const GroupWork& work) {
 
 // The groups on the threads, the stopping test's sums merged in group order.
 SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local) {
-  if (groups() == 1) return sweep_group(0, conjugate, local);
   for_groups_by_phase([&](int group) { group_change_[std::size_t(group)] = sweep_group(group, conjugate, local); });
   SweepChange change;
   for (const SweepChange& group_change : group_change_) change.absorb(group_change);
