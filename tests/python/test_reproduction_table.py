@@ -287,3 +287,33 @@ def test_replicas_give_their_mean_and_standard_deviation(tmp_path):
     assert value(q.ours) == pytest.approx(0.25) and value(q.spread) == pytest.approx(0, abs=1e-12)
     markdown = (tmp_path / "reproduction.md").read_text()
     assert "| 0.4 (3) |" in markdown
+
+
+def test_a_ratio_row_propagates_the_two_samples_spreads(tmp_path):
+    # S1's critical q/p 0.5, 0.6, 0.7 over three replicas, S2's 0.25, 0.25, 0.3: the
+    # ratio of the means, with |r| sqrt((s1/m1)^2 + (s2/m2)^2) for its spread
+    runs = []
+    for k, (s1_level, s2_level) in enumerate([(0.5, 0.25), (0.6, 0.25), (0.7, 0.3)]):
+        suffix = "" if k == 0 else f"-r{k + 1}"
+        folder = tmp_path / f"replica{k + 1}"
+        folder.mkdir()
+        s1_series, s2_series = series_table(), series_table()
+        s1_series["q_over_p"] = np.where(s1_series["epsq"] >= 0.2, s1_level, s1_series["q_over_p"])
+        s2_series["q_over_p"] = np.where(s2_series["epsq"] >= 0.2, s2_level, s2_series["q_over_p"])
+        runs += ["--sample", f"S1{suffix}", write(folder / "S1_series.csv", s1_series),
+                 write(folder / "S1_snapshots.csv", s1_snapshots_table()),
+                 write(folder / "S1_connectivity.csv", connectivity_table()), packing(folder / "S1_compress.h5")]
+        runs += s2_files(folder, run=f"S2{suffix}", series=s2_series)
+    table = build(tmp_path, *runs)
+    s1_mean, s1_spread = 0.6, 0.1
+    s2_mean, s2_spread = np.mean([0.25, 0.25, 0.3]), np.std([0.25, 0.25, 0.3], ddof=1)
+    ratio = row(table, "q/p(S1)/q/p(S2) at the critical state", "S1/S2")
+    assert value(ratio.ours) == pytest.approx(s1_mean / s2_mean)
+    assert value(ratio.spread) == pytest.approx(s1_mean / s2_mean * math.hypot(s1_spread / s1_mean,
+                                                                               s2_spread / s2_mean))
+    assert ratio.replicas == 3 and "spread propagated" in ratio.note
+
+
+def test_a_ratio_row_of_single_replicas_has_no_spread():
+    assert reproduction_table.ratio_spread(2.0, (0.5, None), (0.25, 0.01)) is None
+    assert reproduction_table.ratio_spread(2.0, (0.5, 0.1), (0.25, 0.0)) == pytest.approx(2.0 * 0.1 / 0.5)

@@ -160,9 +160,20 @@ def test_the_margin_scatter_of_a_linear_test_is_exact():
     assert scatter == pytest.approx(math.hypot(0.02, 0.06 / 2), rel=1e-9)
 
 
-def test_the_ratio_rows_carry_no_spread_and_say_so(tmp_path):
+def test_a_ratio_row_is_decided_on_its_own_spread(tmp_path):
+    ratio = PAPER[("a_ratio", "S2/S1")]
+    spreads = {need: 0.01 for need in PAPER}
+    table, _ = trends(tmp_path, PAPER, spreads)
+    row = row_of(table, "a(S2)/a(S1) > 1")
+    assert row.verdict == "holds" and row.scatter == f"margin {ratio - 1:+.3g} against scatter 0.01"
+    spreads[("a_ratio", "S2/S1")] = 1.5 * (ratio - 1)
+    table, _ = trends(tmp_path, PAPER, spreads)
+    assert row_of(table, "a(S2)/a(S1) > 1").verdict == "not resolved"
+
+
+def test_a_ratio_row_of_a_single_replica_says_so(tmp_path):
     spreads = {need: 0.01 for need in PAPER if "/" not in need[1]}
     table, _ = trends(tmp_path, PAPER, spreads)
     row = row_of(table, "a(S2)/a(S1) > 1")
-    assert row.verdict == "holds" and row.scatter.startswith("unknown: no spread in the reproduction table for a(S2)")
+    assert row.verdict == "holds" and row.scatter == "unknown: one replica of S2/S1"
     assert set(table.verdict) == {"holds"}

@@ -20,7 +20,10 @@ Definitions:
   k               the least-squares slope of phi against psi over the whole test
                   (paper Eq. sd: phi ~ k psi + phi0), both in degrees from fig06.
   deviation       ours - paper in the quantity's units; (ours - paper)/|paper| on the
-                  rows whose note starts with "relative deviation"."""
+                  rows whose note starts with "relative deviation".
+  spread          the replicas' sample standard deviation (empty for one replica); on
+                  a ratio row A/B, the ratio's, propagated to first order from A's and
+                  B's (ratio_spread), its replicas the fewer of the two."""
 import argparse
 import csv
 import io
@@ -364,6 +367,17 @@ def sample_notes(sample, kind, facts, shapes):
     return notes
 
 
+def ratio_spread(ratio, top, bottom):
+    """The standard deviation of ratio = top/bottom when each varies as one replica does,
+    to first order and independently (the two samples' packings are distinct):
+    |ratio| sqrt((s_top/top)^2 + (s_bottom/bottom)^2). top and bottom are (mean, s.d.);
+    None where either s.d. is unknown (one replica) or a mean is 0."""
+    (top_mean, top_spread), (bottom_mean, bottom_spread) = top, bottom
+    if ratio is None or top_spread is None or bottom_spread is None or not top_mean or not bottom_mean:
+        return None
+    return abs(ratio) * math.hypot(top_spread / top_mean, bottom_spread / bottom_mean)
+
+
 def build_rows(measured, shapes):
     """measured: {sample: (values, facts, spreads)} for the samples that ran."""
     rows = []
@@ -389,6 +403,11 @@ def build_rows(measured, shapes):
                     base = RATIO_OF[key]
                     top, bottom = measured[numerator][0][base], measured[denominator][0][base]
                     ours = top / bottom if top is not None and bottom else None
+                    spread = ratio_spread(ours, (top, measured[numerator][2].get(base)),
+                                          (bottom, measured[denominator][2].get(base)))
+                    replicas = min(measured[name][1]["replicas"] for name in (numerator, denominator))
+                    if spread is not None:
+                        notes.append("spread propagated from the two samples' (first order, independent)")
                     for name in (numerator, denominator):
                         notes += [note for note in sample_notes(name, kind, measured[name][1], shapes)
                                   if note not in notes]

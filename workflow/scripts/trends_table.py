@@ -38,8 +38,8 @@ one standard error of the means would call a difference resolved by chance too o
 The criterion is therefore the stricter one, and it does not shrink with more
 replicas: more replicas make s_i a better estimate, not smaller.
 
-Scatter unknown. Where a value the trend needs has no spread (one replica; and the
-table's ratio rows, a(S2)/a(S1), which it gives without one), the trend is decided
+Scatter unknown. Where a value the trend needs has no spread (one replica; on the
+table's ratio rows, a(S2)/a(S1), one replica of either sample), the trend is decided
 on the values alone, holds or does not hold as before replicas, and its `scatter`
 column says the scatter is unknown and why: such a verdict is not a resolved one."""
 import argparse
@@ -154,7 +154,7 @@ def unknown_scatter(needs, measured):
         _, spread, replicas = measured[(key, sample)]
         if spread is not None:
             continue
-        if "/" not in sample and replicas <= 1:
+        if replicas <= 1:  # a ratio row A/B: A or B of one replica
             single += [sample] if sample not in single else []
         else:
             other.append(f"{QUANTITY[key]} ({sample})")
