@@ -12,6 +12,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/progress.hpp"
+#include "apps/step_options.hpp"
 #include "io/h5.hpp"
 #include "io/provenance.hpp"
 #include "protocol/extremes.hpp"
@@ -27,7 +28,6 @@ struct ExtremesOptions {
   std::vector<std::string> only;
   int threads = 1;
   std::uint64_t seed = extremes_seed;
-  std::string sweep_method = "gauss_seidel";
   SweepChoice sweeps;
   std::string config = "{}";
 };
@@ -120,17 +120,15 @@ std::vector<ExtremeCase> selected_cases(const ExtremesOptions& options) {
 void run_extremes(const ExtremesOptions& options, const Invocation& invocation) {
   omp_set_num_threads(options.threads);
   const std::vector<ExtremeCase> cases = selected_cases(options);
-  SweepChoice sweeps = options.sweeps;
-  sweeps.method = options.sweep_method == "nncg" ? SweepMethod::nncg : SweepMethod::gauss_seidel;
   NlgsOptions asked;
-  sweeps.apply_to(asked);
+  options.sweeps.apply_to(asked);
   require_runnable(asked);
   Progress progress("extremes", 0);
   std::vector<ExtremeRow> rows;
   for (const ExtremeCase& extreme : cases) {
     const double done = double(rows.size()) / double(cases.size());
     progress.report(extreme.scene + " " + extreme.parameter + " = " + number(extreme.value), done, true);
-    rows.push_back(run_extreme_case(extreme, sweeps));
+    rows.push_back(run_extreme_case(extreme, options.sweeps));
     const ExtremeRow& row = rows.back();
     if (!row.finished) spdlog::warn("{} {} = {}: did not finish: {}", row.scene, row.parameter, row.value, row.note);
   }
@@ -158,9 +156,7 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
                       "seed of the scenes' deposits: another seed runs the same scenes on another trajectory")
       ->capture_default_str();
   command->add_option("--threads,-j", options->threads, "threads")->check(in_range(1, 256))->capture_default_str();
-  command->add_option("--sweep-method", options->sweep_method, "how the NLGS combines its sweeps (as in shear)")
-      ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
-      ->capture_default_str();
+  add_sweep_method_option(*command, options->sweeps.method, "how the NLGS combines its sweeps (as in shear)");
   command->add_option("--subspace-every", options->sweeps.subspace_every,
                       "a subspace step every this many sweeps, 0: never (as in shear)")
       ->check(in_range(0, 100000000))

@@ -3,8 +3,10 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/cli_checks.hpp"
 
@@ -31,6 +33,29 @@ void add_contact_feature_flags(CLI::App& command, PolyhedronContactOptions& poly
       ->capture_default_str();
 }
 
+namespace {
+
+const std::map<std::string, SweepMethod> sweep_methods{{"gauss_seidel", SweepMethod::gauss_seidel},
+                                                       {"nncg", SweepMethod::nncg}};
+
+}  // namespace
+
+std::string sweep_method_name(SweepMethod method) {
+  for (const auto& [name, named] : sweep_methods)
+    if (named == method) return name;
+  throw std::logic_error("a sweep method without a name");
+}
+
+void add_sweep_method_option(CLI::App& command, SweepMethod& method, const std::string& help) {
+  std::vector<std::string> names;
+  for (const auto& [name, named] : sweep_methods) names.push_back(name);
+  command
+      .add_option_function<std::string>(
+          "--sweep-method", [&method](const std::string& name) { method = sweep_methods.at(name); }, help)
+      ->check(CLI::IsMember(names))
+      ->default_str(sweep_method_name(method));
+}
+
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--dt", flags.step.time_step, "time step (s)")->check(in_range(1e-9, 1.0))->capture_default_str();
   command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
@@ -45,12 +70,11 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--max-sweeps", flags.step.nlgs.max_sweeps, "NLGS sweep cap per step")
       ->check(in_range(1, 100000000))
       ->capture_default_str();
-  command.add_option("--sweep-method", flags.sweep_method,
-                   "gauss_seidel: plain sweeps (LMGC90's NLGS); nncg: the same sweeps combined by nonsmooth nonlinear "
-                   "conjugate gradients (Silcowitz et al. 2010), 2-2.5x faster to the same residual on the study's "
-                   "shears but with a critical q/p 0.011 higher on 1000 spheres (docs/benchmarks.md)")
-      ->check(CLI::IsMember({"gauss_seidel", "nncg"}))
-      ->capture_default_str();
+  add_sweep_method_option(command, flags.step.nlgs.method,
+                          "gauss_seidel: plain sweeps (LMGC90's NLGS); nncg: the same sweeps combined by nonsmooth "
+                          "nonlinear conjugate gradients (Silcowitz et al. 2010), 2-2.5x faster to the same residual "
+                          "on the study's shears but with a critical q/p 0.011 higher on 1000 spheres "
+                          "(docs/benchmarks.md)");
   command.add_option("--subspace-every", flags.step.nlgs.subspace_every,
                      "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
                      "normal impulses of the others that are closed), the sweeps then repairing what it changed "
@@ -103,7 +127,6 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
 
 StepOptions resolved_step_options(const SteppingFlags& flags) {
   StepOptions options = flags.step;
-  options.nlgs.method = flags.sweep_method == "gauss_seidel" ? SweepMethod::gauss_seidel : SweepMethod::nncg;
   if (flags.gravity.size() == 1) {
     options.gravity = Vec3(0, 0, -flags.gravity[0]);
   } else if (flags.gravity.size() == 3) {
@@ -125,7 +148,7 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"theta", step.theta},
           {"tolerance", step.nlgs.tolerance},
           {"max_sweeps", step.nlgs.max_sweeps},
-          {"sweep_method", step.nlgs.method == SweepMethod::nncg ? "nncg" : "gauss_seidel"},
+          {"sweep_method", sweep_method_name(step.nlgs.method)},
           {"gravity", {step.gravity.x(), step.gravity.y(), step.gravity.z()}},
           {"alert_distance", step.alert_distance},
           {"margin", step.margin},

@@ -19,12 +19,14 @@ struct SteppingFlags {
   StepOptions step;
   ContactLaws laws;
   std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector
-  std::string sweep_method = "gauss_seidel";  // gauss_seidel | nncg
   int threads = 1;
   double progress_interval = 10;  // s of wall time between progress lines
 };
 
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
+// --sweep-method, its names those the settings record (gauss_seidel, nncg), into `method`.
+void add_sweep_method_option(CLI::App& command, SweepMethod& method, const std::string& help);
+std::string sweep_method_name(SweepMethod method);
 // --face-points, --feature-tolerance and --class-tolerance of the polyhedron contacts.
 void add_contact_feature_flags(CLI::App& command, PolyhedronContactOptions& polyhedra);
 // Gravity from the flag, the thread count set; throws on a malformed gravity.
