@@ -224,6 +224,7 @@ int solve(const SolveOptions& options) {
   std::vector<std::vector<Outcome>> outcomes(problems, std::vector<Outcome>(variants.size()));
   const Reference given = options.targets.empty() ? Reference{} : read_reference(options.targets, problems);
   std::vector<int> points(problems, 0);
+  std::vector<int> groups(problems, 0);  // the sweeps' slab groups (1: serial, whatever the threads)
   std::ofstream csv;
   if (!options.csv.empty()) {
     csv.open(options.csv);
@@ -262,6 +263,7 @@ int solve(const SolveOptions& options) {
         const double target = given.residual.empty() ? outcomes[problem][0].natural_residual : given.residual[problem];
         outcome.to_reference.push_back(time_to(trace, target));
         points[problem] = report.contact_points;
+        groups[problem] = stepper.solver_groups();
         if (csv)
           for (const SolveTracePoint& point : trace)
             csv << variants[v].spec << ',' << problem << ',' << repeat << ',' << point.sweeps << ',' << point.seconds
@@ -269,9 +271,11 @@ int solve(const SolveOptions& options) {
       }
     }
 
-  std::printf("replay        %s: %zu steps, %d particles, median %.0f contact points, threads %d\n",
+  std::printf("replay        %s: %zu steps, %d particles, median %.0f contact points, threads %d, median %.0f "
+              "slab groups\n",
               options.replay.c_str(), problems, replay.packing.particles,
-              median(std::vector<double>(points.begin(), points.end())), omp_get_max_threads());
+              median(std::vector<double>(points.begin(), points.end())), omp_get_max_threads(),
+              median(std::vector<double>(groups.begin(), groups.end())));
   std::printf("repeats       %d (times: medians over repeats, then over problems)\n", options.repeats);
   if (given.residual.empty())
     std::printf("target        each problem's natural-map residual reached by '%s'\n", variants[0].spec.c_str());
