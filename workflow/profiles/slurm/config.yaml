@@ -48,9 +48,14 @@ default-resources:
 set-resources:
   - deposit:mem_mb=2000
   - deposit:runtime=120
-  - compress:mem_mb=4000
+  # compress, shear: a timed slice of S1 at the paper's 36 933 polyhedra peaked at
+  # 473 MB on 1 and 2 threads (docs/benchmarks.md, "The paper's S1 size"); 4x that for
+  # the snapshots a shear holds until written and the checkpoint's copy. Its shear is
+  # projected at <= 96 h on 2 threads (paper.yaml's), so it spans two 48 h submissions,
+  # resumed from its checkpoint (restart-times below)
+  - compress:mem_mb=2000
   - compress:runtime=2880
-  - shear:mem_mb=4000
+  - shear:mem_mb=2000
   - shear:runtime=2880
   - analyze:mem_mb=4000
   - analyze:runtime=240
