@@ -292,7 +292,8 @@ properties:
           normal impulses of the other closed ones), repaired by the sweeps that follow (subspace
           minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.4x (spheres) and 2.1x
           (polyhedra) faster on the default study's shear steps, one thread; whole shears of 1000
-          spheres: q/p and eps_p within the packings' scatter, z 0.008 lower. Not for thin grains:
+          spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; 500 polyhedra: q/p,
+          eps_p and z within it. Not for thin grains:
           10 with 10 products each blew 10:10:1 boxes apart (polyshear extremes --only flat; 3
           products did not) (docs/benchmarks.md)
       subspace_iterations:
