@@ -82,8 +82,8 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
                      "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
                      "thread; whole shears of 1000 spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; "
                      "500 polyhedra: q/p, eps_p and z within it. "
-                     "Not for thin grains: with 10 products each, 10 blew 10:10:1 boxes apart (polyshear extremes "
-                     "--only flat; 3 products did not) (docs/benchmarks.md)")
+                     "Thin grains: 10:10:1 boxes blew apart until conjugate gradients stopped on a curvature ratio "
+                     "of 1e-2 (docs/benchmarks.md)")
       ->check(in_range(0, 100000000))
       ->capture_default_str();
   command.add_option("--subspace-iterations", flags.step.nlgs.subspace_iterations,

@@ -426,14 +426,18 @@ void Nlgs::subspace_step(int iterations) {
     group_dots_[std::size_t(group)] = dot;
   });
   double residual_dot = summed_dots();
-  // stop once the residual is rounding, or the direction all but in W's null space
-  // (the redundant points' self-equilibrated impulses): either would make alpha
-  // rounding over rounding, and a step that the projection turns into a real push
+  // stop once the residual is rounding, or once W curves along the direction less
+  // than 1e-2 of the rows' own blocks do: near W's null space (the redundant points'
+  // self-equilibrated impulses) alpha is rounding over rounding, and on an
+  // ill-conditioned W_FF (the three or four nearly redundant points of a thin box's
+  // face) the step runs along its smallest eigenvalues; either way the projection
+  // turns it into a real push (10:10:1 boxes flew apart with 1e-10; the study's own
+  // shear steps never reach 1e-2: docs/benchmarks.md, "Subspace steps")
   const double first_dot = residual_dot;
   double beta = 0;  // the first direction is z
   for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
     const Curvature curvature = conjugate_product(beta);
-    if (!(curvature.along > 1e-10 * curvature.own)) break;
+    if (!(curvature.along > 1e-2 * curvature.own)) break;
     const double alpha = residual_dot / curvature.along;
     for_groups([&](int group) {
       double dot = 0;

@@ -293,9 +293,8 @@ properties:
           minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.4x (spheres) and 2.1x
           (polyhedra) faster on the default study's shear steps, one thread; whole shears of 1000
           spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; 500 polyhedra: q/p,
-          eps_p and z within it. Not for thin grains:
-          10 with 10 products each blew 10:10:1 boxes apart (polyshear extremes --only flat; 3
-          products did not) (docs/benchmarks.md)
+          eps_p and z within it. Thin grains: 10:10:1 boxes blew apart until conjugate gradients
+          stopped on a curvature ratio of 1e-2 (docs/benchmarks.md)
       subspace_iterations:
         type: integer
         minimum: 1

@@ -92,11 +92,11 @@ struct ThinBoxOverlaps {
   double run = NAN, settled = NAN;
 };
 
-ThinBoxOverlaps thin_box_overlaps(const std::string& scene, std::uint64_t seed) {
+ThinBoxOverlaps thin_box_overlaps(const std::string& scene, std::uint64_t seed, const SweepChoice& sweeps = {}) {
   ExtremeCase extreme;
   for (const ExtremeCase& candidate : extreme_cases(1.0, seed))
     if (candidate.scene == scene) extreme = candidate;
-  ThinBoxOverlaps overlaps{run_extreme_case(extreme)};
+  ThinBoxOverlaps overlaps{run_extreme_case(extreme, sweeps)};
   const Vec3 half = scene == "flat" ? Vec3(1, 1, 0.1) : Vec3(1, 0.1, 0.1);
   const double thickness_over_d = half.z() / half.norm();
   overlaps.run = overlaps.row.max_overlap_over_d / thickness_over_d;
@@ -120,6 +120,22 @@ TEST(Extremes, ThinBoxesHoldTheirOverlapsAtTheAllowance) {
     ASSERT_TRUE(overlaps.row.finished);
     EXPECT_LT(overlaps.settled, 0.04);
     EXPECT_LT(overlaps.run, 0.25);
+  }
+}
+
+// The same with a subspace step every 10 sweeps of 10 products: the face contacts'
+// nearly redundant points make W_FF ill-conditioned, and before conjugate gradients
+// stopped on a curvature ratio of 1e-2 (it was 1e-10) the step made energy until the
+// plates flew apart (overlap 47 d, energy drift 5e5) and the needles passed through
+// each other (1.4 of their thickness, drift 1.3). Plain sweeps drift 1-2e-5.
+TEST(Extremes, ThinBoxesStayWholeWithSubspaceSteps) {
+  for (const char* scene : {"flat", "needle"}) {
+    const ThinBoxOverlaps overlaps = thin_box_overlaps(scene, extremes_seed, SweepChoice{SweepMethod::gauss_seidel, 10, 10});
+    SCOPED_TRACE(overlaps.row.scene + " " + overlaps.row.note);
+    ASSERT_TRUE(overlaps.row.finished);
+    EXPECT_LT(overlaps.settled, 0.04);
+    EXPECT_LT(overlaps.run, 0.25);
+    EXPECT_LT(overlaps.row.energy_drift, 1e-4);
   }
 }
 
