@@ -157,14 +157,8 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
       ->capture_default_str();
   command->add_option("--threads,-j", options->threads, "threads")->check(in_range(1, 256))->capture_default_str();
   add_sweep_method_option(*command, options->sweeps.method, "how the NLGS combines its sweeps (as in shear)");
-  command->add_option("--subspace-every", options->sweeps.subspace_every,
-                      "a subspace step every this many sweeps, 0: never (as in shear)")
-      ->check(in_range(0, 100000000))
-      ->capture_default_str();
-  command->add_option("--subspace-iterations", options->sweeps.subspace_iterations,
-                      "conjugate-gradient products of each subspace step (as in shear)")
-      ->check(in_range(1, 100000))
-      ->capture_default_str();
+  add_subspace_options(*command, options->sweeps.subspace_every, options->sweeps.subspace_iterations,
+                       "a subspace step every this many sweeps, 0: never (as in shear)");
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_extremes(*options, invocation); });
 }

@@ -56,6 +56,14 @@ void add_sweep_method_option(CLI::App& command, SweepMethod& method, const std::
       ->default_str(sweep_method_name(method));
 }
 
+void add_subspace_options(CLI::App& command, int& every, int& iterations, const std::string& every_help) {
+  command.add_option("--subspace-every", every, every_help)->check(in_range(0, 100000000))->capture_default_str();
+  command.add_option("--subspace-iterations", iterations,
+                     "conjugate-gradient products of each subspace solve (--subspace-every)")
+      ->check(in_range(1, 100000))
+      ->capture_default_str();
+}
+
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--dt", flags.step.time_step, "time step (s)")->check(in_range(1e-9, 1.0))->capture_default_str();
   command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
@@ -75,21 +83,15 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
                           "nonlinear conjugate gradients (Silcowitz et al. 2010), 2-2.5x faster to the same residual "
                           "on the study's shears but with a critical q/p 0.011 higher on 1000 spheres "
                           "(docs/benchmarks.md)");
-  command.add_option("--subspace-every", flags.step.nlgs.subspace_every,
-                     "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
-                     "normal impulses of the others that are closed), the sweeps then repairing what it changed "
-                     "(subspace minimisation after Silcowitz et al. 2010); 0: never; gauss_seidel sweeps only. On the default study's shear "
-                     "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
-                     "thread; whole shears of 1000 spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; "
-                     "500 polyhedra: q/p, eps_p and z within it. "
-                     "Thin grains: 10:10:1 boxes blew apart until conjugate gradients stopped on a curvature ratio "
-                     "of 1e-2 (docs/benchmarks.md)")
-      ->check(in_range(0, 100000000))
-      ->capture_default_str();
-  command.add_option("--subspace-iterations", flags.step.nlgs.subspace_iterations,
-                     "conjugate-gradient products of each subspace solve (--subspace-every)")
-      ->check(in_range(1, 100000))
-      ->capture_default_str();
+  add_subspace_options(command, flags.step.nlgs.subspace_every, flags.step.nlgs.subspace_iterations,
+                       "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
+                       "normal impulses of the others that are closed), the sweeps then repairing what it changed "
+                       "(subspace minimisation after Silcowitz et al. 2010); 0: never; gauss_seidel sweeps only. On the default study's shear "
+                       "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
+                       "thread; whole shears of 1000 spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; "
+                       "500 polyhedra: q/p, eps_p and z within it. "
+                       "Thin grains: 10:10:1 boxes blew apart until conjugate gradients stopped on a curvature ratio "
+                       "of 1e-2 (docs/benchmarks.md)");
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
       ->check(in_range(0.0, 1e6))
       ->capture_default_str();

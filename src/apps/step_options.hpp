@@ -27,6 +27,8 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
 // --sweep-method, its names those the settings record (gauss_seidel, nncg), into `method`.
 void add_sweep_method_option(CLI::App& command, SweepMethod& method, const std::string& help);
 std::string sweep_method_name(SweepMethod method);
+// --subspace-every (its help given) and --subspace-iterations, into the two fields.
+void add_subspace_options(CLI::App& command, int& every, int& iterations, const std::string& every_help);
 // --face-points, --feature-tolerance and --class-tolerance of the polyhedron contacts.
 void add_contact_feature_flags(CLI::App& command, PolyhedronContactOptions& polyhedra);
 // Gravity from the flag, the thread count set; throws on a malformed gravity.
