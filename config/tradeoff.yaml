@@ -42,7 +42,7 @@ tradeoff:
     theta: [0.5, 0.6, 0.75, 1.0]
     face_points: [1, 3, 4, 0]
     margin: [0.05, 0.1, 0.3, 1.0]
-    subspace_every: [10, 25]
+    subspace_every: [0, 25]
     velocity: [0.025, 0.05, 0.1, 0.2, 0.4]
     particles: [0.25, 0.5, 1, 2]
   presets:

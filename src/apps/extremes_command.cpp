@@ -35,6 +35,7 @@ struct ExtremesOptions {
 constexpr const char* definitions =
     "# max_overlap_over_d: largest contact overlap over the run / smallest particle size d\n"
     "# settled_overlap_over_d: the same over the last quarter of the steps (impacts of the compaction left behind)\n"
+    "# resting_overlap_over_d: the median over that quarter: the overlap between impacts, held at the allowance\n"
     "# energy_drift: largest rise of E above its running minimum / energy scale; confined: E = kinetic + sigma0 V,\n"
     "#   scale N sigma0 d_mean^3; rest: E = kinetic + sum m g z, scale M g d_mean (e = 0: E may only decrease)\n"
     "# stress_residual: last quarter of the steps; confined: max over the 6 walls and the 3 internal normal\n"
@@ -67,6 +68,7 @@ std::vector<std::string> fields(const ExtremeRow& row) {
           row.nan ? "true" : "false",
           number(row.max_overlap_over_d),
           number(row.settled_overlap_over_d),
+          number(row.resting_overlap_over_d),
           number(row.energy_drift),
           number(row.stress_residual),
           number(row.sweeps_median),
@@ -77,7 +79,7 @@ std::vector<std::string> fields(const ExtremeRow& row) {
 
 const std::vector<std::string> header = {"scene",         "parameter",          "value",           "bodies",
                                          "steps",         "finished",           "nan",             "max_overlap_over_d",
-                                         "settled_overlap_over_d", "energy_drift", "stress_residual", "sweeps_median",
+                                         "settled_overlap_over_d", "resting_overlap_over_d", "energy_drift", "stress_residual", "sweeps_median",
                                          "sweeps_max",    "unconverged_fraction", "wall_s",        "note"};
 
 std::string joined(const std::vector<std::string>& items, const std::string& separator) {
@@ -120,9 +122,6 @@ std::vector<ExtremeCase> selected_cases(const ExtremesOptions& options) {
 void run_extremes(const ExtremesOptions& options, const Invocation& invocation) {
   omp_set_num_threads(options.threads);
   const std::vector<ExtremeCase> cases = selected_cases(options);
-  NlgsOptions asked;
-  options.sweeps.apply_to(asked);
-  require_runnable(asked);
   Progress progress("extremes", 0);
   std::vector<ExtremeRow> rows;
   for (const ExtremeCase& extreme : cases) {

@@ -86,10 +86,10 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   add_subspace_options(command, flags.step.nlgs.subspace_every, flags.step.nlgs.subspace_iterations,
                        "every this many sweeps, one conjugate-gradient solve of the contacts that stick (and of the "
                        "normal impulses of the others that are closed), the sweeps then repairing what it changed "
-                       "(subspace minimisation after Silcowitz et al. 2010); 0: never; gauss_seidel sweeps only. On the default study's shear "
-                       "steps, 10 reached Gauss-Seidel's residual 1.4x (spheres) and 2.1x (polyhedra) faster on one "
-                       "thread; whole shears of 1000 spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; "
-                       "500 polyhedra: q/p, eps_p and z within it. "
+                       "(subspace minimisation after Silcowitz et al. 2010); 0: never (plain sweeps, the default "
+                       "before physics 5); nncg takes none. On the default study's shear steps 10 reached plain "
+                       "sweeps' residual 1.4x (spheres) and 2.1x (polyhedra) faster on one thread; whole shears of "
+                       "1000 spheres and of 500 polyhedra: q/p, eps_p and z within the packings' scatter. "
                        "Thin grains: 10:10:1 boxes blew apart until conjugate gradients stopped on a curvature ratio "
                        "of 1e-2 (docs/benchmarks.md)");
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
@@ -142,8 +142,7 @@ StepOptions resolved_step_options(const SteppingFlags& flags) {
   return options;
 }
 
-// The subspace keys appear only when the subspace solve runs, so that a checkpoint
-// of a run without them still matches.
+// The subspace steps as they run (none under nncg).
 nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepOptions& step) {
   nlohmann::ordered_json settings = {{"friction", flags.laws.particle_friction},
           {"wall_friction", flags.laws.wall_friction},
@@ -160,11 +159,9 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"class_tolerance", step.polyhedra.class_tolerance},
           {"feature_tolerance", step.polyhedra.feature_tolerance},
           {"wall_speed_limit", step.wall_speed_limit},
-          {"overlap_allowance", step.overlap_allowance}};
-  if (step.nlgs.subspace_every > 0) {
-    settings["subspace_every"] = step.nlgs.subspace_every;
-    settings["subspace_iterations"] = step.nlgs.subspace_iterations;
-  }
+          {"overlap_allowance", step.overlap_allowance},
+          {"subspace_every", effective_subspace_every(step.nlgs)},
+          {"subspace_iterations", step.nlgs.subspace_iterations}};
   return settings;
 }
 

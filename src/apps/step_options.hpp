@@ -15,7 +15,10 @@
 namespace polyshear::apps {
 
 struct SteppingFlags {
-  SteppingFlags() { step.wall_speed_limit = 0.25; }
+  SteppingFlags() {
+    step.wall_speed_limit = 0.25;
+    step.nlgs.subspace_every = study_subspace_every;
+  }
   StepOptions step;
   ContactLaws laws;
   std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector

@@ -338,6 +338,14 @@ class BalanceTail {
   double floor_ = 0;
 };
 
+// The upper median (a copy is partly sorted).
+template <typename Value>
+double median(std::vector<Value> values) {
+  const auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return double(*middle);
+}
+
 void run_and_measure(ExtremeSetup& setup, ExtremeRow& row) {
   check_wall_speed_limit(setup.packing, setup.options);
   MoreauJean stepper(setup.packing.scene, setup.options);
@@ -349,6 +357,8 @@ void run_and_measure(ExtremeSetup& setup, ExtremeRow& row) {
   long unconverged = 0;
   std::vector<int> sweeps;
   sweeps.reserve(std::size_t(setup.steps));
+  std::vector<double> tail_overlaps;
+  tail_overlaps.reserve(std::size_t(setup.steps - tail_start));
   BalanceTail balance;
   double projection_work = 0;  // the volume the position projection gave back (not made by the scheme)
   for (long step = 0; step < setup.steps; ++step) {
@@ -366,15 +376,15 @@ void run_and_measure(ExtremeSetup& setup, ExtremeRow& row) {
     if (step >= tail_start) {
       balance.add(setup, stepper);
       settled_overlap = std::max(settled_overlap, overlap);
+      tail_overlaps.push_back(overlap);
     }
   }
   row.max_overlap_over_d = largest_overlap / d;
   row.settled_overlap_over_d = settled_overlap / d;
+  row.resting_overlap_over_d = median(tail_overlaps) / d;
   row.energy_drift = largest_rise / scale;
   row.stress_residual = balance.residual(setup);
-  const auto middle = sweeps.begin() + std::ptrdiff_t(sweeps.size() / 2);
-  std::nth_element(sweeps.begin(), middle, sweeps.end());
-  row.sweeps_median = *middle;
+  row.sweeps_median = median(sweeps);
   row.sweeps_max = *std::max_element(sweeps.begin(), sweeps.end());
   row.unconverged_fraction = double(unconverged) / double(setup.steps);
   std::vector<std::string> notes;

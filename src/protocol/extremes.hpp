@@ -16,7 +16,8 @@
 //   rest_tower   steps              1e5              3 cubes stacked on a floor, gravity; 1e5
 // Each confined scene has six stress-driven walls at sigma0, zero gravity, e = 0,
 // friction 0 with the walls, the study's stepping defaults (theta 1/2, NLGS
-// tolerance 1.666e-4 capped at 1000 sweeps, wall speed limit 0.25 m/s), the walls
+// tolerance 1.666e-4 capped at 1000 sweeps, a subspace step every 10 sweeps (the
+// SweepChoice's default), wall speed limit 0.25 m/s), the walls
 // made heavy enough that at h = 2e-4 the speed limit lets them exert sigma0
 // (check_wall_speed_limit; the time-step sweep keeps them, so a large h is refused).
 //
@@ -77,6 +78,7 @@ struct ExtremeRow {
   bool nan = false;
   double max_overlap_over_d = NAN;
   double settled_overlap_over_d = NAN;  // the largest over the last quarter of the steps
+  double resting_overlap_over_d = NAN;  // the median over it: between a late impact's spikes
   double energy_drift = NAN;
   double stress_residual = NAN;
   double sweeps_median = NAN;
@@ -96,7 +98,7 @@ std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed = 
 // stepping is the scene's own.
 struct SweepChoice {
   SweepMethod method = SweepMethod::gauss_seidel;
-  int subspace_every = 0;
+  int subspace_every = study_subspace_every;
   int subspace_iterations = 10;
   void apply_to(NlgsOptions& options) const {
     options.method = method;

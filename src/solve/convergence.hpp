@@ -30,7 +30,9 @@ enum class ConvergenceNorm { quad, maxm };
 //                 tolerance, beyond the packings' scatter, so it is not the default
 //                 (docs/benchmarks.md). Over-relaxed and symmetric sweeps were
 //                 measured too and lost (same page).
-// gauss_seidel may add subspace steps (subspace_every below).
+// gauss_seidel adds subspace steps (subspace_every below); nncg takes none, whatever
+// subspace_every says: its conjugate directions would count a subspace step's change
+// as a sweep's.
 enum class SweepMethod { gauss_seidel, nncg };
 
 struct NlgsOptions {
@@ -41,11 +43,23 @@ struct NlgsOptions {
   int max_sweeps = 1000;
   SweepMethod method = SweepMethod::gauss_seidel;
   // gauss_seidel: every subspace_every sweeps (0: never), a conjugate-gradient solve
-  // of the contacts that stick, subspace_iterations products long (Nlgs::subspace_step)
+  // of the contacts that stick, subspace_iterations products long (Nlgs::subspace_step).
+  // The library's default is plain sweeps; the programs' is the study's,
+  // study_subspace_every below.
   int subspace_every = 0;
   int subspace_iterations = 10;
   LocalSolverOptions local;
 };
+
+// The subspace steps of the study and of the programs' defaults (physics 5): to the
+// same natural-map residual 1.3-2x faster than plain sweeps on its shear steps, the
+// whole tests within the packings' scatter (docs/benchmarks.md, "Subspace steps").
+inline constexpr int study_subspace_every = 10;
+
+// The subspace_every a solve runs: 0 under nncg.
+inline int effective_subspace_every(const NlgsOptions& options) {
+  return options.method == SweepMethod::gauss_seidel ? options.subspace_every : 0;
+}
 
 class SweepChange {
  public:

@@ -184,19 +184,13 @@ void Nlgs::push(const SweepRow& row, const Vec3& world, std::vector<Vec3>& veloc
 
 void Nlgs::apply(const SweepRow& row, const Vec3& world) { push(row, world, velocity_, angular_velocity_); }
 
-void require_runnable(const NlgsOptions& options) {
-  if (options.method == SweepMethod::nncg && options.subspace_every > 0)
-    throw std::invalid_argument("subspace steps (subspace_every) run with gauss_seidel sweeps only: nncg's "
-                                "conjugate directions would count a subspace step's change as a sweep's");
-}
-
 // The sweeps, until the stopping test holds or the cap: each one a Gauss-Seidel pass
 // over the rows, then with nncg the conjugate step. The test is taken on the
 // Gauss-Seidel change alone, and a step ends on a sweep, with every impulse in its
 // cone.
 NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>* trace) {
-  require_runnable(options);
   const bool conjugate_gradients = options.method == SweepMethod::nncg;
+  const int subspace_every = effective_subspace_every(options);
   NlgsReport report;
   if (trace != nullptr) trace->clear();
   if (rows_.empty()) return report;
@@ -227,7 +221,7 @@ NlgsReport Nlgs::solve(const NlgsOptions& options, std::vector<SolveTracePoint>*
       report.converged = true;
       break;
     }
-    if (options.subspace_every > 0 && sweep_count % options.subspace_every == 0 &&
+    if (subspace_every > 0 && sweep_count % subspace_every == 0 &&
         sweep_count < options.max_sweeps)
       subspace_step(options.subspace_iterations);
     if (conjugate_gradients && sweep_count < options.max_sweeps) {

@@ -64,10 +64,6 @@ struct SolveTracePoint {
   double natural_residual = 0;
 };
 
-// Throws std::invalid_argument for options no solve can run: subspace steps under
-// nncg, whose conjugate directions would count a subspace step's change as a sweep's.
-void require_runnable(const NlgsOptions& options);
-
 struct NlgsReport {
   int sweeps = 0;
   double residual = 0;          // the stopping test's measure after the last sweep

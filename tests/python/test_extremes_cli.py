@@ -4,7 +4,7 @@ import pandas as pd
 from outputs import provenance_of_csv
 
 COLUMNS = ["scene", "parameter", "value", "bodies", "steps", "finished", "nan", "max_overlap_over_d",
-           "settled_overlap_over_d", "energy_drift", "stress_residual", "sweeps_median", "sweeps_max", "unconverged_fraction", "wall_s",
+           "settled_overlap_over_d", "resting_overlap_over_d", "energy_drift", "stress_residual", "sweeps_median", "sweeps_max", "unconverged_fraction", "wall_s",
            "note"]
 
 
@@ -41,16 +41,13 @@ def test_the_sweep_method_is_a_flag_and_recorded(polyshear, tmp_path):
     assert not (tmp_path / "y.csv").exists()
 
 
-def test_the_subspace_steps_are_flags_recorded_and_refused_under_nncg(polyshear, tmp_path):
+def test_the_subspace_steps_are_flags_recorded_and_on_by_default(polyshear, tmp_path):
     polyshear("extremes", "--only", "friction", "--steps-scale", 0.01, "--subspace-every", 5,
               "--subspace-iterations", 4, "-o", tmp_path / "x.csv")
     table = pd.read_csv(tmp_path / "x.csv", comment="#")
     assert table.finished.all() and not table.nan.any()
     assert "--subspace-every 5 --subspace-iterations 4" in provenance_of_csv(tmp_path / "x.csv")["command"]
-    refused = polyshear("extremes", "--sweep-method", "nncg", "--subspace-every", 5, "-o", tmp_path / "y.csv",
-                        check=False)
-    assert refused.returncode != 0 and "gauss_seidel sweeps only" in refused.stderr
-    assert not (tmp_path / "y.csv").exists()
+    assert "--subspace-every INT:in [0, 1e+08]=10" in polyshear("extremes", "--help").stdout
 
 
 def test_the_seed_is_a_flag_and_recorded(polyshear, tmp_path):

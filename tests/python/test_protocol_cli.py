@@ -295,19 +295,19 @@ def test_a_full_disk_stops_the_run_cleanly_and_it_resumes_once_space_is_back(com
     assert output.exists()
 
 
-def test_the_subspace_solve_is_recorded_when_on_and_refused_with_nncg(compressed):
+def test_the_subspace_steps_are_on_by_default_recorded_as_run_and_none_under_nncg(compressed):
     settings = {}
-    for name, extra in (("plain", []), ("subspace", ["--subspace-every", "10", "--subspace-iterations", "7"])):
+    for name, extra in (("default", []), ("plain", ["--subspace-every", "0"]),
+                        ("other", ["--subspace-every", "25", "--subspace-iterations", "7"]),
+                        ("nncg", ["--sweep-method", "nncg"])):
         output = compressed / f"{name}.h5"
         subprocess.run([str(PROGRAM), "shear", "-i", str(compressed / "compress.h5"), "-o", str(output),
                         "--max-strain", "0.005", "--snapshots", "0.005", "--threads", "1", *extra],
                        check=True, capture_output=True)
         with h5py.File(output) as handle:
             settings[name] = json.loads(text(handle.attrs["settings"]))
-    # absent when off, so that the checkpoints of runs made before it still match
-    assert "subspace_every" not in settings["plain"]
-    assert settings["subspace"]["subspace_every"] == 10 and settings["subspace"]["subspace_iterations"] == 7
-    refused = subprocess.run(shear_command(compressed, compressed / "refused.h5", 10)
-                             + ["--sweep-method", "nncg", "--subspace-every", "10"], capture_output=True, text=True)
-    assert refused.returncode != 0 and "subspace steps (subspace_every) run with gauss_seidel sweeps only" in refused.stderr
-    assert not (compressed / "refused.h5").exists()
+    assert settings["default"]["subspace_every"] == 10 and settings["default"]["subspace_iterations"] == 10
+    assert settings["plain"]["subspace_every"] == 0
+    assert settings["other"]["subspace_every"] == 25 and settings["other"]["subspace_iterations"] == 7
+    # nncg takes no subspace step: the settings say what ran
+    assert settings["nncg"]["subspace_every"] == 0 and settings["nncg"]["sweep_method"] == "nncg"

@@ -119,15 +119,15 @@ def test_each_sample_compacts_at_its_own_friction_and_null_compacts_once(tmp_pat
     assert all("--class-tolerance 0.1" in line for line in compressions.values())
 
 
-def test_the_subspace_steps_reach_every_stepping_command_only_when_on(tmp_path):
+def test_the_subspace_steps_reach_every_stepping_command(tmp_path):
     overlay = tmp_path / "subspace.yaml"
-    overlay.write_text("study: pytest-subspace\nphysics: {subspace_every: 10, subspace_iterations: 7}\n")
+    overlay.write_text("study: pytest-subspace\nphysics: {subspace_every: 25, subspace_iterations: 7}\n")
     stepping = (" compress -i ", " shear -i ", " extremes ")
-    for extra, expected in (([], False), ([str(overlay)], True)):
+    for extra, flags in (([], "--subspace-every 10 --subspace-iterations 10"),
+                         ([str(overlay)], "--subspace-every 25 --subspace-iterations 7")):
         result = run_snakemake("-n", "-p", "--forceall", "--configfile", "config/smoke.yaml", *extra,
                                "--config", "study=pytest-subspace")
         assert result.returncode == 0, result.stderr
         commands = [line for line in result.stdout.splitlines() if any(name in line for name in stepping)]
         assert any(" extremes " in line for line in commands) and len(commands) >= 5
-        carries = ["--subspace-every 10 --subspace-iterations 7" in line for line in commands]
-        assert all(carries) if expected else not any(carries), commands
+        assert all(flags in line for line in commands), commands

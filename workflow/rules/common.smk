@@ -128,9 +128,7 @@ def physics_flags(physics):
 
 
 def subspace_flags(physics):
-    """The subspace-step flags, only when on, so that turning it on reruns what it changes and nothing else."""
-    if physics["subspace_every"] == 0:
-        return ""
+    """The subspace-step flags (nncg takes none, whatever they say)."""
     return f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
 
 

@@ -286,15 +286,15 @@ properties:
         type: integer
         minimum: 0
         maximum: 100000000
-        default: 0
+        default: 10
         description: >-
-          every this many NLGS sweeps, one conjugate-gradient solve of the sticking contacts (and of the
-          normal impulses of the other closed ones), repaired by the sweeps that follow (subspace
-          minimisation); 0: never. 10 reached Gauss-Seidel's natural-map residual 1.4x (spheres) and 2.1x
-          (polyhedra) faster on the default study's shear steps, one thread; whole shears of 1000
-          spheres: q/p and eps_p within the packings' scatter, z 0.008 lower; 500 polyhedra: q/p,
-          eps_p and z within it. Thin grains: 10:10:1 boxes blew apart until conjugate gradients
-          stopped on a curvature ratio of 1e-2 (docs/benchmarks.md)
+          with gauss_seidel sweeps, every this many sweeps one conjugate-gradient solve of the sticking
+          contacts (and of the normal impulses of the other closed ones), repaired by the sweeps that
+          follow (subspace minimisation); 0: never (plain sweeps, the default before physics 5); nncg
+          takes none. 10 reached plain sweeps' natural-map residual 1.4x (spheres) and 2.1x (polyhedra)
+          faster on the default study's shear steps, one thread; whole shears of 1000 spheres and of 500
+          polyhedra: q/p, eps_p and z within the packings' scatter. Thin grains: 10:10:1 boxes blew
+          apart until conjugate gradients stopped on a curvature ratio of 1e-2 (docs/benchmarks.md)
       subspace_iterations:
         type: integer
         minimum: 1
@@ -597,7 +597,7 @@ properties:
             type: array
             items: {$ref: "#/properties/physics/properties/subspace_every"}
             default: []
-            description: sweeps between two subspace solves (0 off); empty by default, so a study measures it only when asked
+            description: sweeps between two subspace solves (0 off, plain Gauss-Seidel sweeps); empty by default, so a study measures it only when asked
           velocity:
             type: array
             items: {$ref: "#/properties/shear/properties/velocity"}

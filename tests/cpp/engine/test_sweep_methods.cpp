@@ -87,15 +87,23 @@ TEST(SweepMethods, FindTheSameVelocities) {
   }
 }
 
-// NNCG's conjugate directions would take a subspace step's change for a sweep's:
-// the pair is refused by the solver itself, whoever calls it.
-TEST(SweepMethods, RefuseSubspaceStepsUnderNncg) {
-  BoxOfSpheres box = compressed_box(0.5, 10);
-  StepOptions options;
-  options.nlgs.method = SweepMethod::nncg;
-  options.nlgs.subspace_every = 10;
-  MoreauJean stepper(box.scene, options);
-  EXPECT_THROW(stepper.step(), std::invalid_argument);
+// NNCG's conjugate directions would take a subspace step's change for a sweep's, so
+// nncg takes no subspace step whatever subspace_every says (the programs' default is
+// 10): the same bits as with subspace_every = 0, where Gauss-Seidel's differ. The
+// tolerance is tight so that every solve runs past its tenth sweep.
+TEST(SweepMethods, NncgTakesNoSubspaceSteps) {
+  const auto velocities_after = [](SweepMethod method, int every) {
+    BoxOfSpheres box = compressed_box(0.5, 150);
+    StepOptions options;
+    options.nlgs.method = method;
+    options.nlgs.subspace_every = every;
+    options.nlgs.tolerance = 1e-9;
+    MoreauJean stepper(box.scene, options);
+    for (int step = 0; step < 3; ++step) EXPECT_GT(stepper.step().sweeps, 10);
+    return box.scene.state.velocity;
+  };
+  EXPECT_EQ(velocities_after(SweepMethod::nncg, 0), velocities_after(SweepMethod::nncg, 10));
+  EXPECT_NE(velocities_after(SweepMethod::gauss_seidel, 0), velocities_after(SweepMethod::gauss_seidel, 10));
 }
 
 }  // namespace
