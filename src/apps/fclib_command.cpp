@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
+#include "apps/step_options.hpp"
 #include "io/fclib_file.hpp"
 #include "solve/friction_contact.hpp"
 
@@ -19,15 +20,24 @@ struct FclibOptions {
   double tolerance = 1e-6;
   int max_sweeps = 2000;
   SweepMethod method = SweepMethod::gauss_seidel;
+  int subspace_every = study_subspace_every;
+  int subspace_iterations = 10;
   bool json = false;
 };
 
-FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options, Eigen::VectorXd& r) {
+NlgsOptions nlgs_options(const FclibOptions& options) {
   NlgsOptions nlgs;
   nlgs.norm = options.criterion == Criterion::maxm ? ConvergenceNorm::maxm : ConvergenceNorm::quad;
   nlgs.tolerance = options.tolerance;
   nlgs.max_sweeps = options.max_sweeps;
   nlgs.method = options.method;
+  nlgs.subspace_every = options.subspace_every;
+  nlgs.subspace_iterations = options.subspace_iterations;
+  return nlgs;
+}
+
+FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options, Eigen::VectorXd& r) {
+  const NlgsOptions nlgs = nlgs_options(options);
   if (options.criterion == Criterion::natural) return solve_to_natural_map_residual(problem, nlgs, r);
   return solve_friction_contact(problem, nlgs, r);
 }
@@ -43,7 +53,9 @@ void run_fclib(const FclibOptions& options) {
     nlohmann::ordered_json report = {{"file", options.path},
                                      {"contacts", problem.contacts},
                                      {"criterion", criterion},
-                                     {"method", options.method == SweepMethod::nncg ? "nncg" : "gs"},
+                                     {"sweep_method", sweep_method_name(options.method)},
+                                     {"subspace_every", effective_subspace_every(nlgs_options(options))},
+                                     {"subspace_iterations", options.subspace_iterations},
                                      {"tolerance", options.tolerance},
                                      {"converged", outcome.converged},
                                      {"sweeps", outcome.sweeps},
@@ -84,13 +96,12 @@ void add_fclib_command(CLI::App& app) {
   command->add_option("--max-sweeps", options->max_sweeps, "sweep cap")
       ->check(in_range(1, 100000000))
       ->capture_default_str();
-  const std::map<std::string, SweepMethod> methods{{"gs", SweepMethod::gauss_seidel}, {"nncg", SweepMethod::nncg}};
-  command
-      ->add_option("--method", options->method,
-                   "gs: Gauss-Seidel sweeps; nncg: the same sweeps combined by nonsmooth nonlinear conjugate "
-                   "gradients (Silcowitz et al. 2010)")
-      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
-      ->capture_default_str();
+  add_sweep_method_option(*command, options->method,
+                          "gauss_seidel: Gauss-Seidel sweeps; nncg: the same sweeps combined by nonsmooth nonlinear "
+                          "conjugate gradients (Silcowitz et al. 2010)");
+  add_subspace_options(*command, options->subspace_every, options->subspace_iterations,
+                       "with gauss_seidel, every this many sweeps one conjugate-gradient solve of the sticking "
+                       "contacts, as the study's steps take them; 0: plain sweeps");
   command->add_flag("--json", options->json,
                     "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");
   command->callback([options] { run_fclib(*options); });

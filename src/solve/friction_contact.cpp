@@ -97,6 +97,51 @@ class AssembledNlgs {
     return change;
   }
 
+  // Nlgs::subspace_step on the assembled W (nlgs.cpp has the maths): on the free set F
+  // (sticking: all three components; closed and sliding or frictionless: the normal),
+  // every other impulse held, `iterations` steps of conjugate gradients on
+  // W_FF dr_F = -u_F preconditioned by each contact's own block, the same stops
+  // (rounding, or W curving along p less than 1e-2 of the blocks' own pT W_kk p), then
+  // r + dr projected on each cone.
+  void subspace_step(int iterations, Eigen::VectorXd& r) {
+    const int n = problem_.contacts;
+    mask_.setZero(3 * n);
+    bool any = false;
+    for (int contact = 0; contact < n; ++contact) {
+      const Vec3 impulse = r.segment<3>(3 * contact);
+      const double friction = problem_.mu[contact];
+      if (!(impulse[0] > 0) || !(blocks_[std::size_t(contact)].delassus(0, 0) > 0)) continue;
+      const bool sticks = friction > 0 && impulse.tail<2>().norm() < (1 - 1e-9) * friction * impulse[0];
+      mask_.segment<3>(3 * contact) = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
+      any = true;
+    }
+    if (!any) return;
+    Eigen::VectorXd residual = -mask_.cwiseProduct(W_ * r + problem_.q);
+    Eigen::VectorXd preconditioned = precondition(residual);
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(3 * n);
+    Eigen::VectorXd direction = Eigen::VectorXd::Zero(3 * n);
+    double residual_dot = residual.dot(preconditioned);
+    const double first_dot = residual_dot;
+    double beta = 0;
+    for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
+      direction = preconditioned + beta * direction;
+      const Eigen::VectorXd product = mask_.cwiseProduct(W_ * direction);
+      const double along = direction.dot(product);
+      if (!(along > 1e-2 * own_curvature(direction))) break;
+      const double alpha = residual_dot / along;
+      step += alpha * direction;
+      residual -= alpha * product;
+      preconditioned = precondition(residual);
+      const double next_dot = residual.dot(preconditioned);
+      beta = next_dot / residual_dot;
+      residual_dot = next_dot;
+    }
+    for (int contact = 0; contact < n; ++contact)
+      if (mask_[3 * contact] > 0)
+        r.segment<3>(3 * contact) = project_on_cone(r.segment<3>(3 * contact) + step.segment<3>(3 * contact),
+                                                    problem_.mu[contact]);
+  }
+
   // r += beta p, p = beta p + dr; beta > 1: p = 0 (restart)
   void conjugate_step(double beta, Eigen::VectorXd& r) {
     if (beta > 1) {
@@ -109,15 +154,45 @@ class AssembledNlgs {
   }
 
  private:
+  // each contact's own block inverted on its free components (Nlgs::precondition)
+  Eigen::VectorXd precondition(const Eigen::VectorXd& residual) const {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(residual.size());
+    for (int contact = 0; contact < problem_.contacts; ++contact) {
+      const Vec3 mask = mask_.segment<3>(3 * contact);
+      if (!(mask[0] > 0)) continue;
+      const LocalBlock& local = blocks_[std::size_t(contact)];
+      const Vec3 part = residual.segment<3>(3 * contact);
+      if (mask[1] == 0)
+        out[3 * contact] = part[0] / local.delassus(0, 0);
+      else
+        out.segment<3>(3 * contact) = local.invertible ? Vec3(local.inverse * part)
+                                                       : Vec3(part.cwiseQuotient(local.delassus.diagonal()));
+    }
+    return out;
+  }
+
+  // pT diag(W_kk) p on the free components: what p would cost if its contacts did not interact
+  double own_curvature(const Eigen::VectorXd& direction) const {
+    double sum = 0;
+    for (int contact = 0; contact < problem_.contacts; ++contact) {
+      const Vec3 mask = mask_.segment<3>(3 * contact);
+      const Vec3 part = direction.segment<3>(3 * contact);
+      sum += part.dot(mask.cwiseProduct(blocks_[std::size_t(contact)].delassus * part));
+    }
+    return sum;
+  }
+
   const FrictionContactProblem& problem_;
   const NlgsOptions& options_;
   const RowMajorMatrix W_;
   std::vector<LocalBlock> blocks_;
   Eigen::VectorXd change_;     // dr of the last sweep
   Eigen::VectorXd direction_;  // NNCG's p
+  Eigen::VectorXd mask_;       // the subspace step's free components, 1 or 0
 };
 
-// Sweeps until `done(change)` or the cap; NNCG's step between sweeps, never after the last.
+// Sweeps until `done(change)` or the cap; the subspace step every subspace_every sweeps
+// (gauss_seidel) or NNCG's step after each, never after the last.
 template <typename Done>
 FrictionContactResult sweep_until(const FrictionContactProblem& problem, const NlgsOptions& options,
                                   Eigen::VectorXd& r_inout, Done done) {
@@ -129,11 +204,14 @@ FrictionContactResult sweep_until(const FrictionContactProblem& problem, const N
   FrictionContactResult result;
   result.converged = n == 0;
   double previous_change = 0;
+  const int subspace_every = effective_subspace_every(options);
   for (int sweep = 1; sweep <= options.max_sweeps && n > 0 && !result.converged; ++sweep) {
     const SweepChange change = nlgs.sweep(r_inout);
     result.sweeps = sweep;
     result.sweep_change = change.value(options.norm);
     result.converged = done(result);
+    if (!result.converged && subspace_every > 0 && sweep % subspace_every == 0 && sweep < options.max_sweeps)
+      nlgs.subspace_step(options.subspace_iterations, r_inout);
     if (!result.converged && options.method == SweepMethod::nncg) {
       nlgs.conjugate_step(sweep == 1 || previous_change == 0 ? 0 : change.change_squared() / previous_change, r_inout);
       previous_change = change.change_squared();

@@ -37,23 +37,29 @@ TEST(Fclib, CapsulePileReaches1e4) {
   EXPECT_LE(result.residual.relative_to_one_plus_q, 1e-4);
 }
 
-// The LMGC90 box of the shared fclib problems, from zero: NNCG reaches 1e-8 in
-// fewer sweeps than Gauss-Seidel (measured: 232 against 815).
-TEST(Fclib, NncgNeedsFewerSweepsOnTheLmgcBox) {
-  const FrictionContactProblem problem = read_fclib_problem(shared_fclib / "LMGC_100_PR_PerioBox-i00361-60-03000.hdf5");
-  int sweeps[2] = {0, 0};
-  for (SweepMethod method : {SweepMethod::gauss_seidel, SweepMethod::nncg}) {
-    NlgsOptions options;
-    options.method = method;
-    options.tolerance = 1e-8;
-    options.max_sweeps = 5000;
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
-    const FrictionContactResult result = solve_to_natural_map_residual(problem, options, r);
-    ASSERT_TRUE(result.converged);
-    EXPECT_LE(result.residual.relative_to_one_plus_q, 1e-8);
-    sweeps[method == SweepMethod::nncg] = result.sweeps;
+// Both shared problems from zero to a natural-map residual of 1e-8: NNCG and the
+// subspace steps (every 10 sweeps, 10 products, the study's default) each take fewer
+// than half Gauss-Seidel's sweeps (measured, box / capsules: Gauss-Seidel 815 / 2 302,
+// NNCG 232 / 1 004, subspace steps 161 / 208).
+TEST(Fclib, AcceleratedSweepsNeedFewerSweepsToTheSameResidual) {
+  for (const char* name : {"LMGC_100_PR_PerioBox-i00361-60-03000.hdf5", "Capsules-i125-1213.hdf5"}) {
+    const FrictionContactProblem problem = read_fclib_problem(shared_fclib / name);
+    const auto sweeps_to_1e8 = [&](SweepMethod method, int subspace_every) {
+      NlgsOptions options;
+      options.method = method;
+      options.subspace_every = subspace_every;
+      options.tolerance = 1e-8;
+      options.max_sweeps = 5000;
+      Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
+      const FrictionContactResult result = solve_to_natural_map_residual(problem, options, r);
+      EXPECT_TRUE(result.converged) << name << " " << subspace_every;
+      EXPECT_LE(result.residual.relative_to_one_plus_q, 1e-8) << name << " " << subspace_every;
+      return result.sweeps;
+    };
+    const int plain = sweeps_to_1e8(SweepMethod::gauss_seidel, 0);
+    EXPECT_LT(sweeps_to_1e8(SweepMethod::nncg, 0), plain / 2) << name;
+    EXPECT_LT(sweeps_to_1e8(SweepMethod::gauss_seidel, study_subspace_every), plain / 2) << name;
   }
-  EXPECT_LT(sweeps[1], sweeps[0] / 2);
 }
 
 // A 2-contact problem written in each of fclib's three sparse storages must read
