@@ -125,6 +125,12 @@ LocalScaling local_scaling(const Mat3& delassus) {
 // depend on rho, its merit landscape does: if Newton stalls at the recommended
 // scaling (strong normal-tangent coupling with mu ~ 1 and more) it is restarted with
 // rho divided, then multiplied, by 10.
+Vec3 precondition_free_components(const LocalBlock& block, bool sticks, const Vec3& residual) {
+  if (!sticks) return Vec3(residual[0] / block.delassus(0, 0), 0, 0);
+  if (block.invertible) return block.inverse * residual;
+  return residual.cwiseQuotient(block.delassus.diagonal());
+}
+
 LocalBlock local_block(const Mat3& delassus) {
   LocalBlock block;
   block.delassus = delassus;

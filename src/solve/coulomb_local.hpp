@@ -77,6 +77,11 @@ inline double solve_normal_contact(double delassus_nn, double free_normal_veloci
 // Projection onto the cone |r_t| <= mu r_n (mu = 0: the half-line r_t = 0, r_n >= 0).
 Vec3 project_on_cone(const Vec3& impulse, double friction);
 
+// A subspace step's preconditioner on one contact: its own block W_kk inverted on its
+// free components, all three for a sticking contact, the normal alone otherwise
+// (1 / W_nn); the diagonal where W_kk is singular.
+Vec3 precondition_free_components(const LocalBlock& block, bool sticks, const Vec3& residual);
+
 // Natural-map residual of one contact, fclib convention:
 //   r - proj_K(r - (u + mu |u_t| e_n)),  u = W r + q.
 Vec3 natural_map(const Vec3& impulse, const Vec3& velocity, double friction);

@@ -160,13 +160,8 @@ class AssembledNlgs {
     for (int contact = 0; contact < problem_.contacts; ++contact) {
       const Vec3 mask = mask_.segment<3>(3 * contact);
       if (!(mask[0] > 0)) continue;
-      const LocalBlock& local = blocks_[std::size_t(contact)];
-      const Vec3 part = residual.segment<3>(3 * contact);
-      if (mask[1] == 0)
-        out[3 * contact] = part[0] / local.delassus(0, 0);
-      else
-        out.segment<3>(3 * contact) = local.invertible ? Vec3(local.inverse * part)
-                                                       : Vec3(part.cwiseQuotient(local.delassus.diagonal()));
+      out.segment<3>(3 * contact) =
+          precondition_free_components(blocks_[std::size_t(contact)], mask[1] != 0, residual.segment<3>(3 * contact));
     }
     return out;
   }

@@ -502,10 +502,7 @@ double Nlgs::summed_dots() const {
 // The row's own block inverted on its free components: W_kk^-1 for a sticking
 // contact, 1 / W_nn for a frictionless one.
 Vec3 Nlgs::precondition(std::size_t k, const Vec3& residual) const {
-  const Mat3& delassus = rows_[k].delassus;
-  if (free_mask_[k][1] == 0) return Vec3(residual[0] / delassus(0, 0), 0, 0);
-  if (blocks_[k].invertible) return blocks_[k].inverse * residual;
-  return residual.cwiseQuotient(delassus.diagonal());
+  return precondition_free_components(blocks_[k], free_mask_[k][1] != 0, residual);
 }
 
 double Nlgs::natural_map_residual() const {
