@@ -21,7 +21,7 @@ struct FclibOptions {
   int max_sweeps = 2000;
   SweepMethod method = SweepMethod::gauss_seidel;
   int subspace_every = study_subspace_every;
-  int subspace_iterations = 10;
+  int subspace_iterations = NlgsOptions{}.subspace_iterations;
   bool json = false;
 };
 
@@ -36,8 +36,8 @@ NlgsOptions nlgs_options(const FclibOptions& options) {
   return nlgs;
 }
 
-FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options, Eigen::VectorXd& r) {
-  const NlgsOptions nlgs = nlgs_options(options);
+FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOptions& options,
+                            const NlgsOptions& nlgs, Eigen::VectorXd& r) {
   if (options.criterion == Criterion::natural) return solve_to_natural_map_residual(problem, nlgs, r);
   return solve_friction_contact(problem, nlgs, r);
 }
@@ -45,7 +45,8 @@ FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOp
 void run_fclib(const FclibOptions& options) {
   auto problem = read_fclib_problem(options.path);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
-  auto outcome = solve(problem, options, r);
+  const NlgsOptions nlgs = nlgs_options(options);
+  auto outcome = solve(problem, options, nlgs, r);
   const char* criterion = options.criterion == Criterion::natural ? "natural" :
                           options.criterion == Criterion::quad    ? "quad"
                                                                   : "maxm";
@@ -54,7 +55,7 @@ void run_fclib(const FclibOptions& options) {
                                      {"contacts", problem.contacts},
                                      {"criterion", criterion},
                                      {"sweep_method", sweep_method_name(options.method)},
-                                     {"subspace_every", effective_subspace_every(nlgs_options(options))},
+                                     {"subspace_every", effective_subspace_every(nlgs)},
                                      {"subspace_iterations", options.subspace_iterations},
                                      {"tolerance", options.tolerance},
                                      {"converged", outcome.converged},

@@ -99,7 +99,7 @@ std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed = 
 struct SweepChoice {
   SweepMethod method = SweepMethod::gauss_seidel;
   int subspace_every = study_subspace_every;
-  int subspace_iterations = 10;
+  int subspace_iterations = NlgsOptions{}.subspace_iterations;
   void apply_to(NlgsOptions& options) const {
     options.method = method;
     options.subspace_every = subspace_every;

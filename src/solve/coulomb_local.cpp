@@ -119,18 +119,22 @@ LocalScaling local_scaling(const Mat3& delassus) {
   return {1.0 / delassus(0, 0), tangent_max > 0 ? 1.0 / tangent_max : 1.0 / delassus(0, 0)};
 }
 
-// Sticking is tried first, exactly: r = -W^-1 q solves the contact if it lies in
-// the cone (u = 0). Otherwise it slides, and Newton starts from the warm impulse,
-// then from the sticking impulse projected on the cone. The roots of Phi do not
-// depend on rho, its merit landscape does: if Newton stalls at the recommended
-// scaling (strong normal-tangent coupling with mu ~ 1 and more) it is restarted with
-// rho divided, then multiplied, by 10.
 Vec3 precondition_free_components(const LocalBlock& block, bool sticks, const Vec3& residual) {
   if (!sticks) return Vec3(residual[0] / block.delassus(0, 0), 0, 0);
   if (block.invertible) return block.inverse * residual;
   return residual.cwiseQuotient(block.delassus.diagonal());
 }
 
+bool sticks_inside_cone(const Vec3& impulse, double friction) {
+  return friction > 0 && impulse.tail<2>().norm() < (1 - 1e-9) * friction * impulse[0];
+}
+
+// Sticking is tried first, exactly: r = -W^-1 q solves the contact if it lies in
+// the cone (u = 0). Otherwise it slides, and Newton starts from the warm impulse,
+// then from the sticking impulse projected on the cone. The roots of Phi do not
+// depend on rho, its merit landscape does: if Newton stalls at the recommended
+// scaling (strong normal-tangent coupling with mu ~ 1 and more) it is restarted with
+// rho divided, then multiplied, by 10.
 LocalBlock local_block(const Mat3& delassus) {
   LocalBlock block;
   block.delassus = delassus;

@@ -109,10 +109,8 @@ class AssembledNlgs {
     bool any = false;
     for (int contact = 0; contact < n; ++contact) {
       const Vec3 impulse = r.segment<3>(3 * contact);
-      const double friction = problem_.mu[contact];
       if (!(impulse[0] > 0) || !(blocks_[std::size_t(contact)].delassus(0, 0) > 0)) continue;
-      const bool sticks = friction > 0 && impulse.tail<2>().norm() < (1 - 1e-9) * friction * impulse[0];
-      mask_.segment<3>(3 * contact) = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
+      mask_.segment<3>(3 * contact) = sticks_inside_cone(impulse, problem_.mu[contact]) ? Vec3::Ones() : Vec3(1, 0, 0);
       any = true;
     }
     if (!any) return;

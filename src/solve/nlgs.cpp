@@ -392,8 +392,7 @@ void Nlgs::subspace_step(int iterations) {
     for (int k = group_start_[std::size_t(group)]; k < group_start_[std::size_t(group) + 1]; ++k) {
       const SweepRow& row = rows_[std::size_t(k)];
       if (!(row.impulse[0] > 0)) continue;
-      const bool sticks =
-          row.friction > 0 && row.impulse.tail<2>().norm() < (1 - 1e-9) * row.friction * row.impulse[0];
+      const bool sticks = sticks_inside_cone(row.impulse, row.friction);
       free_mask_[std::size_t(k)] = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
       free_rows_.push_back(k);
     }
