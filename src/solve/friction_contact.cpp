@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "solve/subspace_cg.hpp"
+
 namespace polyshear {
 
 namespace {
@@ -118,22 +120,20 @@ class AssembledNlgs {
     Eigen::VectorXd preconditioned = precondition(residual);
     Eigen::VectorXd step = Eigen::VectorXd::Zero(3 * n);
     Eigen::VectorXd direction = Eigen::VectorXd::Zero(3 * n);
-    double residual_dot = residual.dot(preconditioned);
-    const double first_dot = residual_dot;
-    double beta = 0;
-    for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
-      direction = preconditioned + beta * direction;
-      const Eigen::VectorXd product = mask_.cwiseProduct(W_ * direction);
-      const double along = direction.dot(product);
-      if (!(along > 1e-2 * own_curvature(direction))) break;
-      const double alpha = residual_dot / along;
-      step += alpha * direction;
-      residual -= alpha * product;
-      preconditioned = precondition(residual);
-      const double next_dot = residual.dot(preconditioned);
-      beta = next_dot / residual_dot;
-      residual_dot = next_dot;
-    }
+    Eigen::VectorXd product;
+    subspace_conjugate_gradients(
+        iterations, residual.dot(preconditioned),
+        [&](double beta) {
+          direction = preconditioned + beta * direction;
+          product = mask_.cwiseProduct(W_ * direction);
+          return SubspaceCurvature{direction.dot(product), own_curvature(direction)};
+        },
+        [&](double alpha) {
+          step += alpha * direction;
+          residual -= alpha * product;
+          preconditioned = precondition(residual);
+          return residual.dot(preconditioned);
+        });
     for (int contact = 0; contact < n; ++contact)
       if (mask_[3 * contact] > 0)
         r.segment<3>(3 * contact) = project_on_cone(r.segment<3>(3 * contact) + step.segment<3>(3 * contact),

@@ -418,20 +418,8 @@ void Nlgs::subspace_step(int iterations) {
     });
     group_dots_[std::size_t(group)] = dot;
   });
-  double residual_dot = summed_dots();
-  // stop once the residual is rounding, or once W curves along the direction less
-  // than 1e-2 of the rows' own blocks do: near W's null space (the redundant points'
-  // self-equilibrated impulses) alpha is rounding over rounding, and on an
-  // ill-conditioned W_FF (the three or four nearly redundant points of a thin box's
-  // face) the step runs along its smallest eigenvalues; either way the projection
-  // turns it into a real push (10:10:1 boxes flew apart with 1e-10; the study's own
-  // shear steps never reach 1e-2: docs/benchmarks.md, "Subspace steps")
-  const double first_dot = residual_dot;
-  double beta = 0;  // the first direction is z
-  for (int iteration = 0; iteration < iterations && residual_dot > 1e-20 * first_dot; ++iteration) {
-    const Curvature curvature = conjugate_product(beta);
-    if (!(curvature.along > 1e-2 * curvature.own)) break;
-    const double alpha = residual_dot / curvature.along;
+  // conjugate gradients (subspace_cg.hpp), each pass on the threads group by group
+  const auto take_step = [&](double alpha) {
     for_groups([&](int group) {
       double dot = 0;
       for_free_rows(group, [&](std::size_t k) {
@@ -442,10 +430,10 @@ void Nlgs::subspace_step(int iterations) {
       });
       group_dots_[std::size_t(group)] = dot;
     });
-    const double next_dot = summed_dots();
-    beta = next_dot / residual_dot;
-    residual_dot = next_dot;
-  }
+    return summed_dots();
+  };
+  subspace_conjugate_gradients(
+      iterations, summed_dots(), [&](double beta) { return conjugate_product(beta); }, take_step);
   // project, and move the bodies by what changed
   for_groups_by_phase([&](int group) {
     for_free_rows(group, [&](std::size_t k) {
@@ -462,7 +450,7 @@ void Nlgs::subspace_step(int iterations) {
 // of the free rows (the bodies' velocity change M^-1 H p, then each row's local part
 // of it), with p^T q and p^T diag(W_kk) p (what p would cost if its rows did not
 // interact), each in one pass.
-Nlgs::Curvature Nlgs::conjugate_product(double beta) {
+SubspaceCurvature Nlgs::conjugate_product(double beta) {
   product_velocity_.assign(velocity_.size(), Vec3::Zero());
   product_angular_velocity_.assign(velocity_.size(), Vec3::Zero());
   for_groups_by_phase([&](int group) {
@@ -473,7 +461,7 @@ Nlgs::Curvature Nlgs::conjugate_product(double beta) {
     });
   });
   for_groups([&](int group) {
-    Curvature curvature;
+    SubspaceCurvature curvature;
     for_free_rows(group, [&](std::size_t k) {
       const SweepRow& row = rows_[k];
       subspace_product_[k] =
@@ -484,8 +472,8 @@ Nlgs::Curvature Nlgs::conjugate_product(double beta) {
     });
     group_curvatures_[std::size_t(group)] = curvature;
   });
-  Curvature sum;
-  for (const Curvature& group : group_curvatures_) {
+  SubspaceCurvature sum;
+  for (const SubspaceCurvature& group : group_curvatures_) {
     sum.along += group.along;
     sum.own += group.own;
   }

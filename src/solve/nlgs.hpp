@@ -22,6 +22,7 @@
 
 #include "scene/scene.hpp"
 #include "solve/convergence.hpp"
+#include "solve/subspace_cg.hpp"
 
 namespace polyshear {
 
@@ -104,10 +105,6 @@ class Nlgs {
   SweepChange sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local);
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
   void conjugate_bodies(const ConjugateStep& conjugate);
-  struct Curvature {
-    double along = 0;  // p^T W p
-    double own = 0;    // p^T diag(W_kk) p
-  };
   template <class GroupWork>
   void for_groups_by_phase(const GroupWork& work);  // work(group) on the groups that move bodies
   template <class GroupWork>
@@ -119,7 +116,7 @@ class Nlgs {
       work(std::size_t(free_rows_[std::size_t(i)]));
   }
   void subspace_step(int iterations);
-  Curvature conjugate_product(double beta);
+  SubspaceCurvature conjugate_product(double beta);
   double summed_dots() const;
   Vec3 precondition(std::size_t row, const Vec3& residual) const;
   Vec3 point_velocity(int body, const Vec3& lever) const;
@@ -156,7 +153,7 @@ class Nlgs {
   std::vector<int> free_start_;        // [groups + 1] each group's first in free_rows_
   // [groups] a pass's sums per group, added in group order (the same bits whatever the threads)
   std::vector<double> group_dots_;
-  std::vector<Curvature> group_curvatures_;
+  std::vector<SubspaceCurvature> group_curvatures_;
   std::vector<Vec3> subspace_step_, subspace_residual_, subspace_preconditioned_, subspace_direction_,
       subspace_product_;
   std::vector<Vec3> product_velocity_;
