@@ -126,6 +126,27 @@ void Nlgs::gather(const std::vector<ContactRow>& rows, const BodyState& state, c
     free_velocity_[k] = source.free_velocity;
   }
   group_change_.resize(std::size_t(groups));
+  order_groups(groups);
+}
+
+// The threads take groups as they come free, so a large group taken last leaves the
+// other thread idle: each phase, and the read-only passes over all groups, start from
+// the largest (any order of one phase's groups gives the same bits).
+void Nlgs::order_groups(int groups) {
+  const auto rows_of = [&](int group) {
+    return group_start_[std::size_t(group) + 1] - group_start_[std::size_t(group)];
+  };
+  const auto largest_first = [&](std::vector<int>::iterator first, std::vector<int>::iterator last) {
+    std::stable_sort(first, last, [&](int a, int b) { return rows_of(a) > rows_of(b); });
+  };
+  phase_order_.resize(std::size_t(groups));
+  for (int group = 0; group < groups; ++group) phase_order_[std::size_t(group)] = group;
+  read_order_ = phase_order_;
+  if (groups == 1) return;
+  for (int phase = 0; phase < 3; ++phase)
+    largest_first(phase_order_.begin() + phase_start_[std::size_t(phase)],
+                  phase_order_.begin() + phase_start_[std::size_t(phase) + 1]);
+  largest_first(read_order_.begin(), read_order_.end());
 }
 
 void Nlgs::scatter(std::vector<ContactRow>& rows, BodyState& state) const {
@@ -271,7 +292,7 @@ void Nlgs::conjugate_bodies(const ConjugateStep& conjugate) {
 }
 
 // Work on every group that moves bodies: phase after phase, the groups of a phase
-// (no two share a moving body) on the threads, then the serial group.
+// (no two share a moving body) on the threads, largest first, then the serial group.
 template <class GroupWork>
 void Nlgs::for_groups_by_phase(const GroupWork& work) {
   const int groups = this->groups();
@@ -283,8 +304,8 @@ void Nlgs::for_groups_by_phase(const GroupWork& work) {
   {
     for (int phase = 0; phase < 3; ++phase) {
 #pragma omp for schedule(dynamic, 1)
-      for (int group = phase_start_[std::size_t(phase)]; group < phase_start_[std::size_t(phase) + 1]; ++group)
-        work(group);
+      for (int index = phase_start_[std::size_t(phase)]; index < phase_start_[std::size_t(phase) + 1]; ++index)
+        work(phase_order_[std::size_t(index)]);
     }
 #pragma omp single
     work(groups - 1);
@@ -296,7 +317,7 @@ template <class GroupWork>
 void Nlgs::for_groups(const GroupWork& work) {
   const int groups = this->groups();
 #pragma omp parallel for schedule(dynamic, 1) if (groups > 1)
-  for (int group = 0; group < groups; ++group) work(group);
+  for (int index = 0; index < groups; ++index) work(read_order_[std::size_t(index)]);
 }
 
 // The groups on the threads, the stopping test's sums merged in group order.

@@ -102,6 +102,7 @@ class Nlgs {
   int slab_count(const std::vector<ContactRow>& rows, const BodyState& state, const std::vector<ShapeKind>& shape,
                  const std::vector<Mat3>& inverse_mass, double reach);
   int group_of(int slab_a, int slab_b, int slabs) const;
+  void order_groups(int groups);
   SweepChange sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local);
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
   void conjugate_bodies(const ConjugateStep& conjugate);
@@ -163,6 +164,10 @@ class Nlgs {
   std::vector<int> group_start_;
   std::array<int, 4> phase_start_{};
   std::vector<SweepChange> group_change_;
+  // [groups] the order the threads take them in: phase by phase (the serial group
+  // last), and over all groups for the passes that only read the bodies
+  std::vector<int> phase_order_;
+  std::vector<int> read_order_;
   // scratch of gather(), kept for its capacity
   std::vector<int> slab_of_;           // [scene bodies]
   int slab_axis_ = 0;
