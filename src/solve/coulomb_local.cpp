@@ -125,8 +125,10 @@ Vec3 precondition_free_components(const LocalBlock& block, bool sticks, const Ve
   return residual.cwiseQuotient(block.delassus.diagonal());
 }
 
-bool sticks_inside_cone(const Vec3& impulse, double friction) {
-  return friction > 0 && impulse.tail<2>().norm() < (1 - 1e-9) * friction * impulse[0];
+Vec3 free_components(const Vec3& impulse, double friction) {
+  if (!(impulse[0] > 0)) return Vec3::Zero();
+  const bool sticks = friction > 0 && impulse.tail<2>().norm() < (1 - 1e-9) * friction * impulse[0];
+  return sticks ? Vec3::Ones() : Vec3(1, 0, 0);
 }
 
 // Sticking is tried first, exactly: r = -W^-1 q solves the contact if it lies in

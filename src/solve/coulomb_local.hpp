@@ -82,9 +82,10 @@ Vec3 project_on_cone(const Vec3& impulse, double friction);
 // (1 / W_nn); the diagonal where W_kk is singular.
 Vec3 precondition_free_components(const LocalBlock& block, bool sticks, const Vec3& residual);
 
-// A closed contact's impulse strictly inside its cone (by more than rounding): the
-// subspace step's free set takes all three of its components.
-bool sticks_inside_cone(const Vec3& impulse, double friction);
+// A subspace step's free components of one contact, 1 (solved) or 0 (held): none for
+// an open one (r_n <= 0), all three for one strictly inside its cone (by more than
+// rounding: it sticks), the normal alone otherwise (it slides, or has no friction).
+Vec3 free_components(const Vec3& impulse, double friction);
 
 // Natural-map residual of one contact, fclib convention:
 //   r - proj_K(r - (u + mu |u_t| e_n)),  u = W r + q.

@@ -110,9 +110,9 @@ class AssembledNlgs {
     mask_.setZero(3 * n);
     bool any = false;
     for (int contact = 0; contact < n; ++contact) {
-      const Vec3 impulse = r.segment<3>(3 * contact);
-      if (!(impulse[0] > 0) || !(blocks_[std::size_t(contact)].delassus(0, 0) > 0)) continue;
-      mask_.segment<3>(3 * contact) = sticks_inside_cone(impulse, problem_.mu[contact]) ? Vec3::Ones() : Vec3(1, 0, 0);
+      const Vec3 free = free_components(r.segment<3>(3 * contact), problem_.mu[contact]);
+      if (free[0] == 0 || !(blocks_[std::size_t(contact)].delassus(0, 0) > 0)) continue;
+      mask_.segment<3>(3 * contact) = free;
       any = true;
     }
     if (!any) return;

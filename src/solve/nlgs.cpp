@@ -412,9 +412,9 @@ void Nlgs::subspace_step(int iterations) {
     free_start_[std::size_t(group)] = int(free_rows_.size());
     for (int k = group_start_[std::size_t(group)]; k < group_start_[std::size_t(group) + 1]; ++k) {
       const SweepRow& row = rows_[std::size_t(k)];
-      if (!(row.impulse[0] > 0)) continue;
-      const bool sticks = sticks_inside_cone(row.impulse, row.friction);
-      free_mask_[std::size_t(k)] = sticks ? Vec3::Ones() : Vec3(1, 0, 0);
+      const Vec3 free = free_components(row.impulse, row.friction);
+      if (free[0] == 0) continue;
+      free_mask_[std::size_t(k)] = free;
       free_rows_.push_back(k);
     }
   }
