@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages polyshear needs (only those missing) and builds it.
-# Idempotent, and quiet when everything is present. Usage: tools/setup.sh
+# Idempotent, and quiet when everything is present. Usage: tools/setup.sh [TARGET...]
+# builds the named targets (command 1 needs only the program, polyshear), every target
+# (the tests and benchmarks too) when none is named.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,5 +34,5 @@ jobs=$(nproc)
 if [[ ! -f build/build.ninja ]]; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
-cmake --build build -j "$jobs" | grep -vE '^\[[0-9]+/[0-9]+\]' || true
+cmake --build build -j "$jobs" ${1:+--target "$@"} | grep -vE '^\[[0-9]+/[0-9]+\]' || true
 test -x build/polyshear || { echo "setup: build failed" >&2; exit 1; }

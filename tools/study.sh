@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 config=${1:-config/config.yaml}
 shift || true
-tools/setup.sh
+tools/setup.sh polyshear
 exec snakemake --cores all --configfile "$config" "$@"
