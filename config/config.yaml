@@ -9,6 +9,9 @@ samples:
     particles: 2000
   S2:
     particles: 2000
+    # 2000 spheres run faster on one thread than on two (compression 1.27x, shear 1.19x:
+    # docs/benchmarks.md), and the other core takes the trade study's jobs meanwhile
+    threads: 1
 shear:
   max_strain: 0.3
   snapshots: [0.05, 0.1, 0.2, 0.3]

@@ -13,6 +13,7 @@ BAD_CONFIGS = [
     ({"study": "t", "shapes": {"mean_vertices": 50}}, "shapes.mean_vertices = 50: must lie in [8, 37]"),
     ({"study": "no spaces allowed"}, "study = 'no spaces allowed': must match"),
     ({"study": "t", "figures": {"dpi": 10}}, "figures.dpi = 10: must be >= 50"),
+    ({"study": "t", "samples": {"S2": {"threads": 0}}}, "samples.S2.threads = 0: must be >= 1"),
     ({"study": "t", "threds": 2}, "unknown key 'threds' (did you mean 'threads'?) at the top level"),
     ({"shapes": {"count": 10}}, "'study' is a required property"),
     # the diameters left to their default (three classes)

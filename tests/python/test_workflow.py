@@ -131,3 +131,15 @@ def test_the_subspace_steps_reach_every_stepping_command(tmp_path):
         commands = [line for line in result.stdout.splitlines() if any(name in line for name in stepping)]
         assert any(" extremes " in line for line in commands) and len(commands) >= 5
         assert all(flags in line for line in commands), commands
+
+
+def test_a_sample_runs_on_its_own_threads_else_the_studys(tmp_path):
+    overlay = tmp_path / "threads.yaml"
+    overlay.write_text("study: pytest-threads\nthreads: 2\nsamples:\n  S2: {threads: 1}\n")
+    result = run_snakemake("-n", "-p", "--forceall", "-c", "2", "--configfile", "config/smoke.yaml", str(overlay))
+    assert result.returncode == 0, result.stderr
+    long_runs = {line.split(" -o ")[1].split()[0]: line for line in result.stdout.splitlines()
+                 if " compress -i " in line or " shear -i " in line}
+    for stage in ("compress", "shear"):
+        assert "--threads 2 " in long_runs[f"results/pytest-threads/S1/{stage}.h5"]
+        assert "--threads 1 " in long_runs[f"results/pytest-threads/S2/{stage}.h5"]

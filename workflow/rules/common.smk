@@ -78,6 +78,11 @@ def base_sample(run):
     return run.split("-r")[0]
 
 
+def run_threads(wildcards):
+    """The threads of a run's compression and shear: its sample's own, else the study's."""
+    return config["samples"][base_sample(wildcards.sample)]["threads"] or config["threads"]
+
+
 def replica_seed(run):
     return config["seed"] + (int(run.split("-r")[1]) - 1 if "-r" in run else 0)
 

@@ -34,7 +34,7 @@ rule compress:
         f"{LOGS}/{{sample}}/compress.log",
     benchmark:
         f"{BENCHMARKS}/{{sample}}/compress.tsv"
-    threads: config["threads"]
+    threads: run_threads
     conda:
         "../envs/polyshear.yaml"
     shell:
@@ -54,7 +54,7 @@ rule shear:
         f"{LOGS}/{{sample}}/shear.log",
     benchmark:
         f"{BENCHMARKS}/{{sample}}/shear.tsv"
-    threads: config["threads"]
+    threads: run_threads
     conda:
         "../envs/polyshear.yaml"
     shell:
