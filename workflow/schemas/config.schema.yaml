@@ -124,7 +124,7 @@ properties:
             maximum: 10000000
             default: 2000
             description: number of polyhedra (paper 36 933)
-          threads:
+          threads: &sample_threads
             type: [integer, "null"]
             minimum: 1
             maximum: 256
@@ -165,14 +165,7 @@ properties:
             maximum: 10000000
             default: 2000
             description: number of spheres (paper 19 998)
-          threads:
-            type: [integer, "null"]
-            minimum: 1
-            maximum: 256
-            default: null
-            description: >-
-              threads of this sample's compression and shear; null, the study's threads. Thread counts
-              never change a result, only its wall time
+          threads: *sample_threads
           initial_solid_fraction:
             type: number
             minimum: 0.01
