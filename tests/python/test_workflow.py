@@ -42,6 +42,13 @@ def test_replicas_are_runs_from_their_own_seeds():
     assert "results/pytest-replicas/tables/S2-r3_snapshots.csv" in result.stdout
 
 
+def planned_commands(dry_run_stdout, *stages):
+    """{output file: command line} of the program's STAGES (e.g. "compress") that a dry
+    run with -p plans."""
+    return {line.split(" -o ")[1].split()[0]: line for line in dry_run_stdout.splitlines()
+            if any(f" {stage} -i " in line for stage in stages)}
+
+
 def planned_rules(dry_run_stdout):
     """The rule names of the jobs a dry run (`snakemake -n`) plans."""
     return sorted(line.split()[1].rstrip(":") for line in dry_run_stdout.splitlines() if line.startswith("rule "))
@@ -112,8 +119,7 @@ def test_each_sample_compacts_at_its_own_friction_and_null_compacts_once(tmp_pat
                        "  S2: {compaction_friction: null}\n")
     result = run_snakemake("-n", "-p", "--forceall", "--configfile", "config/smoke.yaml", str(overlay))
     assert result.returncode == 0, result.stderr
-    compressions = {line.split(" -o ")[1].split()[0]: line for line in result.stdout.splitlines()
-                    if " compress -i " in line}
+    compressions = planned_commands(result.stdout, "compress")
     s1, s2 = (compressions[f"results/pytest-compaction/{sample}/compress.h5"] for sample in ("S1", "S2"))
     assert "--compaction-friction 0.07" in s1 and "--compaction-friction" not in s2
     assert all("--class-tolerance 0.1" in line for line in compressions.values())
@@ -138,8 +144,7 @@ def test_a_sample_runs_on_its_own_threads_else_the_studys(tmp_path):
     overlay.write_text("study: pytest-threads\nthreads: 2\nsamples:\n  S2: {threads: 1}\n")
     result = run_snakemake("-n", "-p", "--forceall", "-c", "2", "--configfile", "config/smoke.yaml", str(overlay))
     assert result.returncode == 0, result.stderr
-    long_runs = {line.split(" -o ")[1].split()[0]: line for line in result.stdout.splitlines()
-                 if " compress -i " in line or " shear -i " in line}
+    long_runs = planned_commands(result.stdout, "compress", "shear")
     for stage in ("compress", "shear"):
         assert "--threads 2 " in long_runs[f"results/pytest-threads/S1/{stage}.h5"]
         assert "--threads 1 " in long_runs[f"results/pytest-threads/S2/{stage}.h5"]
