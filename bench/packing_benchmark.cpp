@@ -8,7 +8,8 @@
 // speed, the bottom one is fixed and the four lateral ones keep sigma0, and the
 // timed steps are the shear's. Physics: the pipeline's defaults (sigma0 = 10 kPa,
 // mu 0.5 between grains and 0 with the walls, h = 2e-4 s, theta 0.5, tolerance
-// 1.666e-4, cap 1000 sweeps, walls no faster than 0.25 m/s, top wall 0.1 m/s).
+// 1.666e-4, cap 1000 sweeps, subspace steps every 10 sweeps, walls no faster than
+// 0.25 m/s, top wall 0.1 m/s).
 #include <omp.h>
 
 #include <algorithm>
@@ -52,8 +53,7 @@ int packing_main(int argc, char** argv) {
   if (particles < 1 || settle_steps < 0 || timed_steps < 1) return usage();
 
   Packing packing = tiled(source, particles);
-  StepOptions options;
-  options.wall_speed_limit = 0.25;
+  const StepOptions options = study_shear_options();
   const CompressionParams compression;
   const ShearParams shear;
   start_compression(packing, compression);
