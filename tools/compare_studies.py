@@ -12,22 +12,22 @@ either table, or without a value, is left out and counted on stderr.
 import argparse
 import math
 import sys
+from pathlib import Path
 
 import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "workflow" / "scripts"))
+from outputs import read_table  # noqa: E402
 
 COLUMNS = ["quantity", "sample", "paper", "ours", "spread", "replicas"]
 
 
 def read(path):
-    """A reproduction.csv, or an exit naming the file and what is wrong with it."""
+    """A reproduction.csv (the pipeline's own reader), or an exit naming the file and what is wrong."""
     try:
-        table = pd.read_csv(path, comment="#")
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        sys.exit(f"{path}: cannot be read as a reproduction table ({error})")
-    missing = [column for column in COLUMNS if column not in table.columns]
-    if missing:
-        sys.exit(f"{path}: not a reproduction table (no column {', '.join(missing)})")
-    return table
+        return read_table(path, COLUMNS, "reproduction")
+    except SystemExit as error:
+        sys.exit(f"{error} (not a reproduction table)")
 
 
 def compare(table_a, table_b, quantities=None):
