@@ -4,7 +4,7 @@ new build, compared within the packing-to-packing scatter (issue 14: "nothing of
 physics may move").
 
   bench/solver_whole_tests.py --pair NAME OLD.h5 NEW.h5 [--pair ...] [--figure F.png]
-                              [--csv T.csv] [--window 0.2 0.3]
+                              [--csv T.csv] [--window 0.2 0.3] [--cap 1000]
 
 Each --pair is one packing (a seed) sheared by both builds (shear.h5 files). For each
 run it reads the series and prints, over the vertical-strain window (default 20-30 %,
@@ -13,7 +13,8 @@ sweeps and the share of steps at the cap, and the mean natural-map residual when
 file has it (files from before that column have none). Then, per quantity, the mean
 over packings of new - old and the packings' own scatter (the sample standard
 deviation of the old build's values across packings): a change is inside the scatter
-when |mean difference| <= that standard deviation. With --figure it draws q/p, eps_p
+when |mean difference| <= that standard deviation; and the paired t test (compare()):
+whether the packings resolve a bias of new against old at 5 %. With --figure it draws q/p, eps_p
 and z against eps_q for every run (old dashed, new solid, one colour per packing).
 Run with /usr/bin/python3 (Debian's h5py, numpy, matplotlib).
 """
@@ -25,6 +26,7 @@ import sys
 
 import h5py
 import numpy as np
+import scipy.stats
 
 
 def series(path):
@@ -53,6 +55,30 @@ def window_values(data, window, cap):
     return values
 
 
+def compare(old, new):
+    """One quantity over the packings, old and new paired by packing: the mean of new - old;
+    the scatter, the sample s.d. of the old values (the issue's yardstick: inside when the
+    mean difference is within it); and the paired t test, the standard error of the mean
+    difference (s.d. of the differences over sqrt(n)): a bias is resolved when the mean
+    difference exceeds Student's 97.5 % quantile (n - 1 degrees of freedom: 4.30 for 3
+    packings, 2.57 for 6) times that error, a two-sided test at 5 %."""
+    if len(old) != len(new) or len(old) < 2:
+        raise ValueError("compare: old and new paired, two packings at least")
+    differences = [n - o for n, o in zip(new, old)]
+    difference = statistics.mean(differences)
+    scatter = statistics.stdev(old)
+    standard_error = statistics.stdev(differences) / math.sqrt(len(differences))
+    t_quantile = float(scipy.stats.t.ppf(0.975, len(differences) - 1))
+    return {
+        "difference": difference,
+        "scatter": scatter,
+        "inside": abs(difference) <= scatter,
+        "standard_error": standard_error,
+        "t_quantile": t_quantile,
+        "bias": abs(difference) > t_quantile * standard_error,
+    }
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pair", nargs=3, action="append", metavar=("NAME", "OLD", "NEW"), required=True)
@@ -74,14 +100,15 @@ def main():
     print(f"{'packing':<14}{'build':<6}" + "".join(f"{q:>18}" for q in quantities))
     for row in rows:
         print(f"{row['packing']:<14}{row['build']:<6}" + "".join(f"{row[q]:>18.5g}" for q in quantities))
-    print("\nnew - old, mean over packings, against the packings' scatter (s.d. of the old values):")
+    print("\nnew - old, mean over packings, against the packings' scatter (s.d. of the old values),")
+    print("and the paired difference's standard error (s.d. of new - old over the packings / sqrt(n)):")
     for quantity in ("q_over_p", "z", "epsp_end"):
         old = [r[quantity] for r in rows if r["build"] == "old"]
         new = [r[quantity] for r in rows if r["build"] == "new"]
-        difference = statistics.mean(n - o for n, o in zip(new, old))
-        scatter = statistics.stdev(old) if len(old) > 1 else math.nan
-        verdict = "inside the scatter" if abs(difference) <= scatter else "OUTSIDE the scatter"
-        print(f"  {quantity:<10} {difference:+.5f}  (scatter {scatter:.5f}): {verdict}")
+        verdict = compare(old, new)
+        print(f"  {quantity:<10} {verdict['difference']:+.5f}  (scatter {verdict['scatter']:.5f}): "
+              f"{'inside' if verdict['inside'] else 'OUTSIDE'} the scatter;  s.e. {verdict['standard_error']:.5f} "
+              f"(t {verdict['t_quantile']:.2f}): {'a bias' if verdict['bias'] else 'no bias'} resolved")
     if args.csv:
         with open(args.csv, "w", newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=["packing", "build", *quantities])
