@@ -53,7 +53,7 @@ int packing_main(int argc, char** argv) {
   if (particles < 1 || settle_steps < 0 || timed_steps < 1) return usage();
 
   Packing packing = tiled(source, particles);
-  const StepOptions options = study_shear_options();
+  const StepOptions options = study_step_options();
   const CompressionParams compression;
   const ShearParams shear;
   start_compression(packing, compression);

@@ -118,7 +118,7 @@ struct RecordOptions {
 int record(const RecordOptions& options) {
   const Packing source = read_packing(options.packing);
   Packing packing = tiled(source, options.particles > 0 ? options.particles : source.particles);
-  const StepOptions step_options = study_shear_options();
+  const StepOptions step_options = study_step_options();
   start_compression(packing, CompressionParams{});
   MoreauJean stepper(packing.scene, step_options);
   for (int step = 0; step < options.settle; ++step) stepper.step();

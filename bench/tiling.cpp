@@ -68,11 +68,4 @@ Packing tiled(const Packing& source, int particles) {
   return packing;
 }
 
-StepOptions study_shear_options() {
-  StepOptions options;
-  options.wall_speed_limit = 0.25;
-  options.nlgs.subspace_every = study_subspace_every;
-  return options;
-}
-
 }  // namespace polyshear::bench

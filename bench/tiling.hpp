@@ -9,15 +9,9 @@
 // weighted as a deposit's, and is at rest; its seams and cut top are not in
 // equilibrium until it has settled.
 #include "protocol/deposit.hpp"
-#include "solve/moreau_jean.hpp"
 
 namespace polyshear::bench {
 
 Packing tiled(const Packing& source, int particles);
-
-// The step options of the study's shear as the programs default them (physics 5:
-// subspace steps; stress walls no faster than 0.25 m/s), for the modes that time
-// or record that regime: the library's own defaults are plain sweeps.
-StepOptions study_shear_options();
 
 }  // namespace polyshear::bench

@@ -15,11 +15,7 @@
 namespace polyshear::apps {
 
 struct SteppingFlags {
-  SteppingFlags() {
-    step.wall_speed_limit = 0.25;
-    step.nlgs.subspace_every = study_subspace_every;
-  }
-  StepOptions step;
+  StepOptions step = study_step_options();
   ContactLaws laws;
   std::vector<double> gravity;  // empty, a magnitude (downwards along -z) or a vector
   int threads = 1;

@@ -32,12 +32,11 @@ std::string fixed(double value, int decimals) {
 
 long scaled(double base_steps, double scale) { return std::max(8L, std::lround(base_steps * scale)); }
 
-// The study's stepping defaults (apps/step_options): h = 2e-4 s, theta 1/2, NLGS at
-// 1.666e-4 capped at 1000 sweeps, walls no faster than 0.25 m/s.
+// The study's stepping defaults at step h (the case's SweepChoice then sets how the
+// NLGS combines its sweeps).
 StepOptions study_options(double time_step) {
-  StepOptions options;
+  StepOptions options = study_step_options();
   options.time_step = time_step;
-  options.wall_speed_limit = 0.25;
   return options;
 }
 

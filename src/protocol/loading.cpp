@@ -38,6 +38,13 @@ void apply_contact_laws(Packing& packing, const ContactLaws& laws) {
   set_contact_law(packing.scene, particle_material, wall_material, laws.wall_friction, laws.restitution);
 }
 
+StepOptions study_step_options() {
+  StepOptions options;
+  options.wall_speed_limit = 0.25;
+  options.nlgs.subspace_every = study_subspace_every;
+  return options;
+}
+
 void check_wall_speed_limit(const Packing& packing, const StepOptions& options) {
   const Scene& scene = packing.scene;
   const double h = options.time_step, limit = options.wall_speed_limit;

@@ -76,6 +76,12 @@ struct CompressionState {
 // of a compression).
 void check_wall_speed_limit(const Packing& packing, const StepOptions& options);
 
+// The step options every program and the study start from, where the library's own
+// (StepOptions{}) are plain sweeps and free walls: a stress-driven wall's free speed
+// capped at 0.25 m/s (the overlap of an impact, (1 - theta) h v, stays ~1e-3 d at the
+// study's h) and a subspace step every study_subspace_every sweeps (physics 5).
+StepOptions study_step_options();
+
 // Sets the drives and laws for the compression.
 void start_compression(Packing& packing, const CompressionParams& params);
 // Evaluates the criterion after a step (call every check_every steps).
