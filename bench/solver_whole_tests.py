@@ -13,8 +13,9 @@ sweeps and the share of steps at the cap, and the mean natural-map residual when
 file has it (files from before that column have none). Then, per quantity, the mean
 over packings of new - old and the packings' own scatter (the sample standard
 deviation of the old build's values across packings): a change is inside the scatter
-when |mean difference| <= that standard deviation; and the paired t test (compare()):
-whether the packings resolve a bias of new against old at 5 %. With --figure it draws q/p, eps_p
+when |mean difference| <= that standard deviation; and the paired t test (compare(),
+the trade study's paired_effect): whether the packings resolve a bias of new against
+old at 5 %. With --figure it draws q/p, eps_p
 and z against eps_q for every run (old dashed, new solid, one colour per packing).
 Run with /usr/bin/python3 (Debian's h5py, numpy, matplotlib).
 """
@@ -24,9 +25,13 @@ import math
 import statistics
 import sys
 
+from pathlib import Path
+
 import h5py
 import numpy as np
-import scipy.stats
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "workflow" / "scripts"))
+from tradeoff_table import paired_effect  # noqa: E402
 
 
 def series(path):
@@ -58,24 +63,22 @@ def window_values(data, window, cap):
 def compare(old, new):
     """One quantity over the packings, old and new paired by packing: the mean of new - old;
     the scatter, the sample s.d. of the old values (the issue's yardstick: inside when the
-    mean difference is within it); and the paired t test, the standard error of the mean
-    difference (s.d. of the differences over sqrt(n)): a bias is resolved when the mean
-    difference exceeds Student's 97.5 % quantile (n - 1 degrees of freedom: 4.30 for 3
-    packings, 2.57 for 6) times that error, a two-sided test at 5 %."""
+    mean difference is within it); and the trade study's paired test (tradeoff_table's
+    paired_effect: the 95 % Student interval of the mean difference, n - 1 degrees of
+    freedom): a bias is resolved when the mean difference lies outside that interval.
+    The standard error (s.d. of the differences over sqrt(n)) is given beside it."""
     if len(old) != len(new) or len(old) < 2:
         raise ValueError("compare: old and new paired, two packings at least")
     differences = [n - o for n, o in zip(new, old)]
-    difference = statistics.mean(differences)
+    difference, interval, _ = paired_effect(differences, 0.0)
     scatter = statistics.stdev(old)
-    standard_error = statistics.stdev(differences) / math.sqrt(len(differences))
-    t_quantile = float(scipy.stats.t.ppf(0.975, len(differences) - 1))
     return {
         "difference": difference,
         "scatter": scatter,
         "inside": abs(difference) <= scatter,
-        "standard_error": standard_error,
-        "t_quantile": t_quantile,
-        "bias": abs(difference) > t_quantile * standard_error,
+        "standard_error": statistics.stdev(differences) / math.sqrt(len(differences)),
+        "interval": interval,
+        "bias": abs(difference) > interval,
     }
 
 
@@ -87,6 +90,8 @@ def main():
     parser.add_argument("--figure")
     parser.add_argument("--csv")
     args = parser.parse_args()
+    if len(args.pair) < 2:
+        parser.error("two --pair at least: the verdicts need the packings' scatter")
 
     rows = []
     runs = {}
@@ -107,8 +112,8 @@ def main():
         new = [r[quantity] for r in rows if r["build"] == "new"]
         verdict = compare(old, new)
         print(f"  {quantity:<10} {verdict['difference']:+.5f}  (scatter {verdict['scatter']:.5f}): "
-              f"{'inside' if verdict['inside'] else 'OUTSIDE'} the scatter;  s.e. {verdict['standard_error']:.5f} "
-              f"(t {verdict['t_quantile']:.2f}): {'a bias' if verdict['bias'] else 'no bias'} resolved")
+              f"{'inside' if verdict['inside'] else 'OUTSIDE'} the scatter;  s.e. {verdict['standard_error']:.5f}, "
+              f"95 % interval {verdict['interval']:.5f}: {'a bias' if verdict['bias'] else 'no bias'} resolved")
     if args.csv:
         with open(args.csv, "w", newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=["packing", "build", *quantities])

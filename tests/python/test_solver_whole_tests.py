@@ -32,7 +32,8 @@ def test_differences_of_both_signs_resolve_no_bias_even_outside_the_scatter(whol
     verdict = whole_tests.compare(old, new)
     assert not verdict["inside"]  # mean +0.004 against a scatter of 0.003
     assert not verdict["bias"]
-    assert verdict["t_quantile"] == pytest.approx(4.303, abs=1e-3)  # Student, 2 degrees of freedom
+    # Student's quantile for 2 degrees of freedom, 4.303, times the standard error
+    assert verdict["interval"] == pytest.approx(4.303 * verdict["standard_error"], rel=1e-3)
 
 
 def test_the_test_rejects_a_true_null_about_one_time_in_twenty(whole_tests):
