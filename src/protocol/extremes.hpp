@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "protocol/deposit.hpp"
+#include "protocol/loading.hpp"
 #include "solve/moreau_jean.hpp"
 
 namespace polyshear {
@@ -97,9 +98,10 @@ std::vector<ExtremeCase> extreme_cases(double steps_scale, std::uint64_t seed = 
 // How every scene's NLGS combines its sweeps (convergence.hpp); the rest of the
 // stepping is the scene's own.
 struct SweepChoice {
-  SweepMethod method = SweepMethod::gauss_seidel;
-  int subspace_every = study_subspace_every;
-  int subspace_iterations = NlgsOptions{}.subspace_iterations;
+  // the study's (study_step_options), unless a row of the table asks otherwise
+  SweepMethod method = study_step_options().nlgs.method;
+  int subspace_every = study_step_options().nlgs.subspace_every;
+  int subspace_iterations = study_step_options().nlgs.subspace_iterations;
   void apply_to(NlgsOptions& options) const {
     options.method = method;
     options.subspace_every = subspace_every;
