@@ -50,8 +50,10 @@ def natural_residual(matrix, q, mu, impulses):
 
 def solve(numerics, matrix, q, mu, solver, tolerance, iterations):
     """Siconos' solve from r = 0: (impulses, info, iterations done, its error, seconds)."""
-    csc = matrix.tocsc()
-    csc.indices = csc.indices.astype(np.int64)  # Siconos' own index width: no conversion warning
+    # a copy in Siconos' own index width (no conversion warning; scipy's constructor
+    # would narrow the indices again), leaving the caller's matrix as it was
+    csc = matrix.tocsc(copy=True)
+    csc.indices = csc.indices.astype(np.int64)
     csc.indptr = csc.indptr.astype(np.int64)
     problem = numerics.FrictionContactProblem(3, numerics.NumericsMatrix(csc), q, mu)
     options = numerics.SolverOptions(getattr(numerics, "SICONOS_FRICTION_3D_" + solver))

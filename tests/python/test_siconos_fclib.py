@@ -1,7 +1,6 @@
 """bench/siconos_fclib.py: its scoring of impulses on a problem solved by hand, its
 message for a file that is no fclib problem, and, where Siconos is installed, a solve
 of that problem to its known answer."""
-import subprocess
 import sys
 from pathlib import Path
 
@@ -42,14 +41,8 @@ def test_the_solution_scores_zero_and_no_impulse_its_known_error(tmp_path):
 def test_a_file_that_is_no_problem_is_named(tmp_path):
     with h5py.File(tmp_path / "bare.hdf5", "w") as handle:
         handle["something"] = np.zeros(3)
-    result = subprocess.run([sys.executable, str(ROOT / "bench" / "siconos_fclib.py"), str(tmp_path / "bare.hdf5")],
-                            capture_output=True, text=True)
-    try:
-        import siconos.numerics  # noqa: F401
-    except ImportError:  # the script stops before reading anything
-        assert result.returncode == 0 and "not installed" in result.stdout
-        return
-    assert result.returncode == 1 and "bare.hdf5: not an fclib local problem" in result.stderr
+    with pytest.raises(SystemExit, match="bare.hdf5: not an fclib local problem"):
+        siconos_fclib.read_problem(tmp_path / "bare.hdf5")
 
 
 def test_siconos_finds_the_known_answer(tmp_path):
