@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
@@ -22,6 +23,7 @@ struct FclibOptions {
   SweepMethod method = SweepMethod::gauss_seidel;
   int subspace_every = study_subspace_every;
   int subspace_iterations = NlgsOptions{}.subspace_iterations;
+  bool from_guess = false;
   bool json = false;
 };
 
@@ -44,7 +46,9 @@ FrictionContactResult solve(const FrictionContactProblem& problem, const FclibOp
 
 void run_fclib(const FclibOptions& options) {
   auto problem = read_fclib_problem(options.path);
-  Eigen::VectorXd r = Eigen::VectorXd::Zero(problem.q.size());
+  Eigen::VectorXd r = options.from_guess ? read_fclib_guess(options.path, problem) : Eigen::VectorXd();
+  if (options.from_guess && r.size() == 0) throw std::invalid_argument("--from-guess: " + options.path + " has no guess (/guesses/1/r)");
+  if (r.size() == 0) r = Eigen::VectorXd::Zero(problem.q.size());
   const NlgsOptions nlgs = nlgs_options(options);
   auto outcome = solve(problem, options, nlgs, r);
   const char* criterion = options.criterion == Criterion::natural ? "natural" :
@@ -58,6 +62,7 @@ void run_fclib(const FclibOptions& options) {
                                      {"subspace_every", effective_subspace_every(nlgs)},
                                      {"subspace_iterations", options.subspace_iterations},
                                      {"tolerance", options.tolerance},
+                                     {"from_guess", options.from_guess},
                                      {"converged", outcome.converged},
                                      {"sweeps", outcome.sweeps},
                                      {"seconds", outcome.seconds},
@@ -67,8 +72,8 @@ void run_fclib(const FclibOptions& options) {
     std::printf("%s\n", report.dump().c_str());
     return;
   }
-  std::printf("%s: %d contacts, criterion %s, tolerance %g\n", options.path.c_str(), problem.contacts, criterion,
-              options.tolerance);
+  std::printf("%s: %d contacts, criterion %s, tolerance %g, from %s\n", options.path.c_str(), problem.contacts,
+              criterion, options.tolerance, options.from_guess ? "the file's guess" : "r = 0");
   std::printf("%s after %d sweeps in %.4f s\n", outcome.converged ? "converged" : "NOT converged", outcome.sweeps,
               outcome.seconds);
   std::printf("natural-map residual: %.3e over |q|, %.3e over 1+|q|, %.3e over max(|q|,|r|,|u|)\n",
@@ -103,6 +108,7 @@ void add_fclib_command(CLI::App& app) {
   add_subspace_options(*command, options->subspace_every, options->subspace_iterations,
                        "with gauss_seidel, every this many sweeps one conjugate-gradient solve of the sticking "
                        "contacts, as the study's steps take them; 0: plain sweeps");
+  command->add_flag("--from-guess", options->from_guess, "start from the file's first guess (/guesses/1/r), not r = 0");
   command->add_flag("--json", options->json,
                     "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");
   command->callback([options] { run_fclib(*options); });

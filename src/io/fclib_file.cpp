@@ -111,4 +111,14 @@ FrictionContactProblem read_fclib_problem(const std::filesystem::path& path) {
   return problem;
 }
 
+Eigen::VectorXd read_fclib_guess(const std::filesystem::path& path, const FrictionContactProblem& problem) {
+  auto file = h5::File::open_foreign(path);
+  auto root = file.root();
+  if (!root.has("guesses")) return {};
+  auto guess = root.open_group("guesses").open_group("1");
+  auto r = guess.read_doubles("r");
+  if (Eigen::Index(r.size()) != problem.q.size()) throw h5::Error(guess.where("r") + ": length must be that of q");
+  return Eigen::Map<Eigen::VectorXd>(r.data(), Eigen::Index(r.size()));
+}
+
 }  // namespace polyshear

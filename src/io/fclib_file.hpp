@@ -13,6 +13,10 @@ namespace polyshear {
 // and the dataset on anything malformed.
 FrictionContactProblem read_fclib_problem(const std::filesystem::path& path);
 
+// The file's first guess r (/guesses/1/r), checked against `problem`'s size; empty
+// when the file has none.
+Eigen::VectorXd read_fclib_guess(const std::filesystem::path& path, const FrictionContactProblem& problem);
+
 // Writes W as compressed rows (nz = -2, as LMGC90's and Siconos' files), atomically.
 // A non-empty `guess` is stored as the one guess and a non-empty `solution` as the
 // solution, each with its u = W r + q.

@@ -366,22 +366,31 @@ void MoreauJean::prepare_rows() {
   }
 }
 
+// A point found again starts from its last impulse, turned into its new frame and
+// projected on its cone (a new point starts from zero).
+Vec3 MoreauJean::carried_impulse(const ContactRow& row, const Vec3& world_impulse) {
+  Vec3 impulse = row.frame.transpose() * world_impulse;
+  if (row.friction == 0) impulse.tail<2>().setZero();
+  return project_on_cone(impulse, row.friction);
+}
+
 // Impulses of the contacts that were there last step, matched by identity
 // (body pair + feature) in one merge of the two sorted lists, carried in world
 // axes so that a rotated tangent frame does not scramble them.
 void MoreauJean::warm_start() {
-  std::size_t previous = 0;
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    while (previous < previous_contacts_.size() && identity_less(previous_contacts_[previous], contacts_[k]))
-      ++previous;
-    if (previous == previous_contacts_.size()) break;
-    if (identity_less(contacts_[k], previous_contacts_[previous])) continue;
+  for_each_carried(previous_contacts_, previous_impulses_, [&](std::size_t k, const Vec3& world_impulse) {
     ContactRow& row = rows_[k];
-    Vec3 impulse = row.frame.transpose() * previous_impulses_[previous];
-    if (row.friction == 0) impulse.tail<2>().setZero();
-    row.impulse = project_on_cone(impulse, row.friction);
+    row.impulse = carried_impulse(row, world_impulse);
     apply_impulse(row, row.impulse);
-  }
+  });
+}
+
+std::vector<Vec3> MoreauJean::warm_start_impulses(const StepperMemory& before) const {
+  std::vector<Vec3> impulses(rows_.size(), Vec3::Zero());
+  for_each_carried(before.contacts, before.impulses, [&](std::size_t k, const Vec3& world_impulse) {
+    impulses[k] = carried_impulse(rows_[k], world_impulse);
+  });
+  return impulses;
 }
 
 StepReport MoreauJean::solve() {

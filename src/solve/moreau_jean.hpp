@@ -142,6 +142,9 @@ class MoreauJean {
   //   q_i  = free local velocity + b_i e_n,   mu_i = the pair's friction.
   // The rows' impulses solve it to the NLGS tolerance.
   FrictionContactProblem contact_problem() const;
+  // The local impulses [contact_rows] the last step's solve started from, if that step
+  // began with `before` (its memory()): fclib's guess for contact_problem().
+  std::vector<Vec3> warm_start_impulses(const StepperMemory& before) const;
 
   // The natural-map residual of the last step's problem at its impulses, fclib's
   // measure, computed from the bodies' velocities without assembling W (by Nlgs):
@@ -167,6 +170,19 @@ class MoreauJean {
   void limit_wall_speeds();
   void prepare_rows();
   void warm_start();
+  static Vec3 carried_impulse(const ContactRow& row, const Vec3& world_impulse);
+  // calls visit(k, impulse) for each current point k found among `contacts` (both
+  // sorted by identity), with that point's stored world impulse
+  template <class Visit>
+  void for_each_carried(const std::vector<ContactPoint>& contacts, const std::vector<Vec3>& impulses,
+                        Visit&& visit) const {
+    std::size_t previous = 0;
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      while (previous < contacts.size() && identity_less(contacts[previous], contacts_[k])) ++previous;
+      if (previous == contacts.size()) return;
+      if (!identity_less(contacts_[k], contacts[previous])) visit(k, impulses[previous]);
+    }
+  }
   StepReport solve();
   int project_overlaps(double& wall_work);
   int set_projection_targets();

@@ -203,6 +203,34 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeight) { expect_tower_carries_its_
 // singular (hyperstatic) sticking block, and must leave it resting as the sweeps do.
 TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeightWithSubspaceSteps) { expect_tower_carries_its_weight(5000, 1); }
 
+// The guess fclib files get (MoreauJean::warm_start_impulses): at rest, warm-started
+// Gauss-Seidel keeps every point's impulse (above), so the impulses a step started
+// from are the ones it ends with, point by point, each interface its own load; from a
+// memory without contacts every point starts from zero.
+TEST(PolyhedronEngine, WarmStartImpulsesAreWhereTheSolveBegan) {
+  Scene scene;
+  const int material = add_material(scene);
+  set_contact_law(scene, material, material, 0.5, 0);
+  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
+  for (int k = 0; k < 3; ++k)
+    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
+               material);
+  StepOptions options = with_gravity(2e-4);
+  options.nlgs.method = SweepMethod::gauss_seidel;
+  options.nlgs.subspace_every = 0;
+  MoreauJean stepper(scene, options);
+  for (int step = 0; step < 2000; ++step) stepper.step();
+  const StepperMemory before = stepper.memory();
+  stepper.step();
+  const std::vector<ContactRow>& rows = stepper.contact_rows();
+  const std::vector<Vec3> started_from = stepper.warm_start_impulses(before);
+  ASSERT_EQ(started_from.size(), rows.size());
+  ASSERT_GE(rows.size(), 9U);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    EXPECT_LT((started_from[k] - rows[k].impulse).norm(), 1e-12 * rows[k].impulse.norm()) << "point " << k;
+  for (const Vec3& impulse : stepper.warm_start_impulses(StepperMemory{})) EXPECT_EQ(impulse, Vec3::Zero());
+}
+
 // A polyhedron scene never calls a sphere narrow phase: two cubes on a floor test
 // only polyhedron-polyhedron and polyhedron-plane pairs, one call per candidate.
 TEST(PolyhedronEngine, NeverTestsASpherePairKind) {

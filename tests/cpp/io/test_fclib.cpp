@@ -120,6 +120,30 @@ TEST_P(FclibStorage, ReadsTheSameMatrix) {
 INSTANTIATE_TEST_SUITE_P(Storages, FclibStorage, ::testing::Values(0, -1, -2),
                          [](const auto& case_info) { return case_info.param == 0 ? "triplet" : case_info.param == -1 ? "csc" : "csr"; });
 
+// What write_fclib_problem stores, read_fclib_problem and read_fclib_guess give back;
+// a file written without a guess has none, and a guess of another length is refused.
+TEST(Fclib, WritesAProblemAndItsGuess) {
+  auto path = fs::temp_directory_path() / ("polyshear-fclib-guess-" + std::to_string(getpid()) + ".h5");
+  FrictionContactProblem problem;
+  problem.contacts = 2;
+  problem.W = small_matrix();
+  problem.q = (Eigen::VectorXd(6) << -1, 0.1, 0, -2, 0, 0.3).finished();
+  problem.mu = (Eigen::VectorXd(2) << 0.5, 0.3).finished();
+  const Eigen::VectorXd guess = (Eigen::VectorXd(6) << 1, 0.2, -0.1, 2, 0, 0.5).finished();
+  write_fclib_problem(path, problem, guess, Eigen::VectorXd());
+  const FrictionContactProblem read = read_fclib_problem(path);
+  EXPECT_TRUE(Eigen::MatrixXd(read.W).isApprox(Eigen::MatrixXd(problem.W)));
+  EXPECT_EQ(read.q, problem.q);
+  EXPECT_EQ(read.mu, problem.mu);
+  EXPECT_EQ(read_fclib_guess(path, read), guess);
+  FrictionContactProblem smaller = read;
+  smaller.q.conservativeResize(3);
+  EXPECT_THROW(read_fclib_guess(path, smaller), h5::Error);
+  write_fclib_problem(path, problem, Eigen::VectorXd(), guess);
+  EXPECT_EQ(read_fclib_guess(path, problem).size(), 0);
+  fs::remove(path);
+}
+
 TEST(Fclib, RefusesAFileWithoutAProblem) {
   auto path = fs::temp_directory_path() / ("polyshear-fclib-empty-" + std::to_string(getpid()) + ".h5");
   {
