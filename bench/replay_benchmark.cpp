@@ -9,9 +9,10 @@
 // default physics), settles it for S steps under isotropic sigma0, shears it for M
 // steps, then records K consecutive steps: the state before each and the stepper's
 // memory (its warm start), solved by today's default NLGS to go on. With --fclib it
-// also writes each recorded step's assembled problem (W, q, mu, and the default
-// solve's r as the solution) as DIR/step-NNNN.hdf5, so that any fclib solver can be
-// run on exactly our problems.
+// also writes each recorded step's assembled problem (W, q, mu, the warm start the
+// engine's solve began from as the guess, and the default solve's r as the solution)
+// as DIR/step-NNNN.hdf5, so that any fclib solver can be run on exactly our problems,
+// cold or from where we start.
 //
 // `solve` replays every recorded step with each variant, interleaved (variants in
 // turn, their order reversed every other problem and repeat), and reports per
@@ -29,6 +30,7 @@
 //   gs | nncg             Gauss-Seidel sweeps, or NNCG (convergence.hpp)
 //   :tol=T  :cap=N        the stopping test's tolerance and sweep cap (default: the recorded run's)
 //   :sm=K  :cg=M          a subspace step of M conjugate-gradient products every K sweeps (nlgs.cpp)
+//   :cold                 every point starts from r = 0 instead of the warm start (what the start is worth)
 // e.g. --variant gs --variant nncg --variant nncg:tol=1e-5:cap=5000
 #include <omp.h>
 
@@ -60,6 +62,7 @@ namespace {
 struct Variant {
   std::string spec;
   NlgsOptions nlgs;
+  bool cold = false;  // every point starts from r = 0, not from the recorded warm start
 };
 
 Variant parse_variant(const std::string& spec, const NlgsOptions& recorded) {
@@ -85,11 +88,17 @@ Variant parse_variant(const std::string& spec, const NlgsOptions& recorded) {
       variant.nlgs.subspace_every = std::stoi(value);
     else if (key == "cg" && !value.empty())
       variant.nlgs.subspace_iterations = std::stoi(value);
+    else if (key == "cold" && value.empty())
+      variant.cold = true;
     else
       throw std::invalid_argument("variant '" + spec + "': unknown option '" + part + "'");
   }
   return variant;
 }
+
+// The step's memory without its impulses: the step finds no point again and starts
+// each from zero (a cold start), all else as recorded.
+StepperMemory cold_memory(const StepperMemory& memory) { return {memory.time, memory.steps, {}, {}}; }
 
 double median(std::vector<double> values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -136,11 +145,15 @@ int record(const RecordOptions& options) {
                 report.sweeps, report.natural_residual);
     if (options.fclib.empty()) continue;
     const FrictionContactProblem problem = stepper.contact_problem();
-    Eigen::VectorXd solution(3 * problem.contacts);
-    for (int k = 0; k < problem.contacts; ++k) solution.segment<3>(3 * k) = stepper.contact_rows()[std::size_t(k)].impulse;
+    const std::vector<Vec3> started_from = stepper.warm_start_impulses(replay.steps.back().memory);
+    Eigen::VectorXd guess(3 * problem.contacts), solution(3 * problem.contacts);
+    for (int k = 0; k < problem.contacts; ++k) {
+      guess.segment<3>(3 * k) = started_from[std::size_t(k)];
+      solution.segment<3>(3 * k) = stepper.contact_rows()[std::size_t(k)].impulse;
+    }
     char name[32];
     std::snprintf(name, sizeof name, "step-%04d.hdf5", step);
-    write_fclib_problem(std::filesystem::path(options.fclib) / name, problem, Eigen::VectorXd(), solution);
+    write_fclib_problem(std::filesystem::path(options.fclib) / name, problem, guess, solution);
   }
   const std::string command = "polyshear_bench replay record " + options.packing + " --particles " +
                               std::to_string(options.particles) + " --settle " + std::to_string(options.settle) +
@@ -243,7 +256,7 @@ int solve(const SolveOptions& options) {
         StepOptions step_options = replay.options;
         step_options.nlgs = variants[v].nlgs;
         MoreauJean stepper(scene, step_options);
-        stepper.restore(replay.steps[problem].memory);
+        stepper.restore(variants[v].cold ? cold_memory(replay.steps[problem].memory) : replay.steps[problem].memory);
         stepper.trace_solves(&trace);
         const StepReport report = stepper.step();
         Outcome& outcome = outcomes[problem][v];
