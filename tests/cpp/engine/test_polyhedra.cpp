@@ -154,6 +154,19 @@ INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
                                   (param_info.param.subspace_every > 0 ? "WithSubspaceSteps" : "");
                          });
 
+// `cubes` cubes of `side` stacked face on face on a floor, friction 0.5, restitution
+// 0; body ids: the floor 0, the cubes 1..cubes from the bottom.
+Scene stack_of_cubes(int cubes) {
+  Scene scene;
+  const int material = add_material(scene);
+  set_contact_law(scene, material, material, 0.5, 0);
+  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
+  for (int k = 0; k < cubes; ++k)
+    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
+               material);
+  return scene;
+}
+
 // Five cubes stacked face on face: each interface carries the weight of the cubes
 // above it (the sum over its points; the split among them is not unique). Plain
 // Gauss-Seidel: warm-started, it keeps a resting stack's impulses exactly, step
@@ -163,14 +176,8 @@ INSTANTIATE_TEST_SUITE_P(StickAndSlip, PolyhedronIncline,
 // drift and stays near 1e-9 for 1e4 sweeps (4 of 20 000 steps at that cap), and
 // where slow sliding is a solution: the tower creeps by 4e-7 m (docs/benchmarks.md).
 void expect_tower_carries_its_weight(int steps, int subspace_every) {
-  Scene scene;
-  const int material = add_material(scene);
-  set_contact_law(scene, material, material, 0.5, 0);
-  const int floor = add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
   constexpr int cubes = 5;
-  for (int k = 0; k < cubes; ++k)
-    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
-               material);
+  Scene scene = stack_of_cubes(cubes);
   StepOptions options = with_gravity(2e-4);
   options.nlgs.method = SweepMethod::gauss_seidel;
   options.nlgs.subspace_every = subspace_every;
@@ -188,8 +195,7 @@ void expect_tower_carries_its_weight(int steps, int subspace_every) {
   const double weight = scene.model.mass[1] * gravity;
   ASSERT_EQ(carried.size(), static_cast<std::size_t>(cubes));
   for (int k = 0; k < cubes; ++k) {
-    const int below = k == 0 ? floor : k;  // body ids: floor 0, cubes 1..5 from the bottom
-    const double force = carried[std::make_pair(below, k + 1)];
+    const double force = carried[std::make_pair(k, k + 1)];  // body k (the floor for k = 0) under cube k + 1
     EXPECT_NEAR(force, (cubes - k) * weight, 1e-9 * cubes * weight) << "interface " << k;
   }
   for (int body = 1; body <= cubes; ++body)
@@ -208,13 +214,7 @@ TEST(PolyhedronEngine, TowerOfCubesCarriesItsWeightWithSubspaceSteps) { expect_t
 // from are the ones it ends with, point by point, each interface its own load; from a
 // memory without contacts every point starts from zero.
 TEST(PolyhedronEngine, WarmStartImpulsesAreWhereTheSolveBegan) {
-  Scene scene;
-  const int material = add_material(scene);
-  set_contact_law(scene, material, material, 0.5, 0);
-  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
-  for (int k = 0; k < 3; ++k)
-    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(),
-               material);
+  Scene scene = stack_of_cubes(3);
   StepOptions options = with_gravity(2e-4);
   options.nlgs.method = SweepMethod::gauss_seidel;
   options.nlgs.subspace_every = 0;
@@ -234,12 +234,7 @@ TEST(PolyhedronEngine, WarmStartImpulsesAreWhereTheSolveBegan) {
 // A polyhedron scene never calls a sphere narrow phase: two cubes on a floor test
 // only polyhedron-polyhedron and polyhedron-plane pairs, one call per candidate.
 TEST(PolyhedronEngine, NeverTestsASpherePairKind) {
-  Scene scene;
-  const int material = add_material(scene);
-  set_contact_law(scene, material, material, 0.5, 0);
-  add_wall(scene, Vec3::Zero(), Vec3::UnitZ(), 1.0, material);
-  for (int k = 0; k < 2; ++k)
-    add_convex(scene, box_polyhedron(Vec3::Constant(side / 2)), Vec3(0, 0, side / 2 + k * side), Quat::Identity(), material);
+  Scene scene = stack_of_cubes(2);
   MoreauJean stepper(scene, with_gravity(2e-4));
   const long candidates = testing::step_counting_candidates(stepper, 20);
   testing::expect_narrow_phases_called_only_for(
