@@ -1,4 +1,5 @@
 // polyshear fclib-solve: the engine's NLGS and local solver on a stored fclib problem.
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "apps/step_options.hpp"
 #include "io/fclib_file.hpp"
 #include "solve/friction_contact.hpp"
+#include "solve/newton.hpp"
 
 namespace polyshear::apps {
 namespace {
@@ -24,6 +26,7 @@ struct FclibOptions {
   int subspace_every = study_subspace_every;
   int subspace_iterations = NlgsOptions{}.subspace_iterations;
   bool from_guess = false;
+  bool newton = false;
   bool json = false;
 };
 
@@ -51,6 +54,14 @@ void run_fclib(const FclibOptions& options) {
   if (r.size() == 0) r = Eigen::VectorXd::Zero(problem.q.size());
   const NlgsOptions nlgs = nlgs_options(options);
   auto outcome = solve(problem, options, nlgs, r);
+  NewtonResult newton;
+  if (options.newton && outcome.residual.relative_to_one_plus_q > options.tolerance) {
+    const auto start = std::chrono::steady_clock::now();
+    newton = solve_by_newton(problem, NewtonOptions{options.tolerance, NewtonOptions{}.max_iterations}, r);
+    outcome.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outcome.residual = newton.residual;
+    outcome.converged = newton.converged;
+  }
   const char* criterion = options.criterion == Criterion::natural ? "natural" :
                           options.criterion == Criterion::quad    ? "quad"
                                                                   : "maxm";
@@ -65,6 +76,7 @@ void run_fclib(const FclibOptions& options) {
                                      {"from_guess", options.from_guess},
                                      {"converged", outcome.converged},
                                      {"sweeps", outcome.sweeps},
+                                     {"newton_iterations", newton.iterations},
                                      {"seconds", outcome.seconds},
                                      {"residual_over_q", outcome.residual.relative_to_q},
                                      {"residual_over_1pq", outcome.residual.relative_to_one_plus_q},
@@ -74,8 +86,8 @@ void run_fclib(const FclibOptions& options) {
   }
   std::printf("%s: %d contacts, criterion %s, tolerance %g, from %s\n", options.path.c_str(), problem.contacts,
               criterion, options.tolerance, options.from_guess ? "the file's guess" : "r = 0");
-  std::printf("%s after %d sweeps in %.4f s\n", outcome.converged ? "converged" : "NOT converged", outcome.sweeps,
-              outcome.seconds);
+  std::printf("%s after %d sweeps and %d Newton iterations in %.4f s\n", outcome.converged ? "converged" : "NOT converged",
+              outcome.sweeps, newton.iterations, outcome.seconds);
   std::printf("natural-map residual: %.3e over |q|, %.3e over 1+|q|, %.3e over max(|q|,|r|,|u|)\n",
               outcome.residual.relative_to_q, outcome.residual.relative_to_one_plus_q,
               outcome.residual.relative_to_largest);
@@ -109,6 +121,9 @@ void add_fclib_command(CLI::App& app) {
                        "with gauss_seidel, every this many sweeps one conjugate-gradient solve of the sticking "
                        "contacts, as the study's steps take them; 0: plain sweeps");
   command->add_flag("--from-guess", options->from_guess, "start from the file's first guess (/guesses/1/r), not r = 0");
+  command->add_flag("--newton", options->newton,
+                    "after the sweeps, a semismooth Newton on the natural map (sparse LU: small problems) until "
+                    "--tol in fclib's measure, at most 50 iterations");
   command->add_flag("--json", options->json,
                     "print one JSON object: sweeps, seconds, residual_over_q, residual_over_1pq, residual_over_max");
   command->callback([options] { run_fclib(*options); });

@@ -5,6 +5,7 @@
 #include "io/fclib_file.hpp"
 #include "io/h5.hpp"
 #include "solve/friction_contact.hpp"
+#include "solve/newton.hpp"
 
 namespace polyshear {
 namespace {
@@ -142,6 +143,30 @@ TEST(Fclib, WritesAProblemAndItsGuess) {
   write_fclib_problem(path, problem, Eigen::VectorXd(), guess);
   EXPECT_EQ(read_fclib_guess(path, problem).size(), 0);
   fs::remove(path);
+}
+
+// The extremes table's friction-10 step (tests/data/fclib/README.md): from where
+// 1 000 sweeps stopped, 10 000 more leave the natural-map residual above 1e-4 (the
+// stagnation of docs/benchmarks.md), while Newton from the same impulses reaches
+// 1e-10 within ten iterations (Siconos' NSN_AC takes 2 from there, 6 from r = 0).
+TEST(Fclib, NewtonSolvesAStepTheSweepsStagnateOn) {
+  const fs::path path = fs::path(POLYSHEAR_SOURCE_DIR) / "tests/data/fclib/friction10-capped-step.hdf5";
+  const FrictionContactProblem problem = read_fclib_problem(path);
+  const Eigen::VectorXd capped = read_fclib_guess(path, problem);
+  ASSERT_EQ(capped.size(), problem.q.size());
+  Eigen::VectorXd swept = capped;
+  NlgsOptions sweeps;
+  sweeps.tolerance = 1e-10;
+  sweeps.max_sweeps = 10000;
+  sweeps.subspace_every = 10;
+  const FrictionContactResult more_sweeps = solve_to_natural_map_residual(problem, sweeps, swept);
+  EXPECT_FALSE(more_sweeps.converged);
+  EXPECT_GT(more_sweeps.residual.relative_to_one_plus_q, 1e-4);
+  Eigen::VectorXd newton = capped;
+  const NewtonResult result = solve_by_newton(problem, NewtonOptions{1e-10, 50}, newton);
+  EXPECT_TRUE(result.converged);
+  EXPECT_LE(result.iterations, 10);
+  EXPECT_LT(natural_map_residual(problem, newton).relative_to_one_plus_q, 1e-10);
 }
 
 TEST(Fclib, RefusesAFileWithoutAProblem) {
