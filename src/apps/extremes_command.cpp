@@ -158,6 +158,7 @@ void add_extremes_command(CLI::App& app, const Invocation& invocation) {
   add_sweep_method_option(*command, options->sweeps.method, "how the NLGS combines its sweeps (as in shear)");
   add_subspace_options(*command, options->sweeps.subspace_every, options->sweeps.subspace_iterations,
                        "a subspace step every this many sweeps, 0: never (as in shear)");
+  add_newton_option(*command, options->sweeps.newton_points);
   add_provenance_config_option(*command, options->config);
   command->callback([options, &invocation] { run_extremes(*options, invocation); });
 }

@@ -64,6 +64,17 @@ void add_subspace_options(CLI::App& command, int& every, int& iterations, const 
       ->capture_default_str();
 }
 
+void add_newton_option(CLI::App& command, int& points) {
+  command
+      .add_option("--newton-points", points,
+                  "finish a step whose sweeps stop at the cap by a semismooth Newton on its assembled problem "
+                  "(Alart-Curnier, sparse LU) when it has at most this many contact points; 0: never. Gauss-Seidel "
+                  "stagnates on some small problems (friction 10) that Newton from its impulses solves in a few "
+                  "iterations (docs/benchmarks.md)")
+      ->check(in_range(0, 100000000))
+      ->capture_default_str();
+}
+
 void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
   command.add_option("--dt", flags.step.time_step, "time step (s)")->check(in_range(1e-9, 1.0))->capture_default_str();
   command.add_option("--theta", flags.step.theta, "theta of the Moreau-Jean scheme")
@@ -92,6 +103,7 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags) {
                        "1000 spheres and of 500 polyhedra: q/p, eps_p and z within the packings' scatter. "
                        "Thin grains: 10:10:1 boxes blew apart until conjugate gradients stopped on a curvature ratio "
                        "of 1e-2 (docs/benchmarks.md)");
+  add_newton_option(command, flags.step.newton_points);
   command.add_option("--friction", flags.laws.particle_friction, "particle-particle friction coefficient")
       ->check(in_range(0.0, 1e6))
       ->capture_default_str();
@@ -162,6 +174,9 @@ nlohmann::ordered_json stepping_settings(const SteppingFlags& flags, const StepO
           {"overlap_allowance", step.overlap_allowance},
           {"subspace_every", effective_subspace_every(step.nlgs)},
           {"subspace_iterations", step.nlgs.subspace_iterations}};
+  // only when on, so that runs without it keep the settings (and the checkpoints)
+  // written before the option existed
+  if (step.newton_points > 0) settings["newton_points"] = step.newton_points;
   return settings;
 }
 

@@ -27,6 +27,9 @@ void add_stepping_flags(CLI::App& command, SteppingFlags& flags);
 void add_sweep_method_option(CLI::App& command, SweepMethod& method, const std::string& help);
 std::string sweep_method_name(SweepMethod method);
 // --subspace-every (its help given) and --subspace-iterations, into the two fields.
+// --newton-points: StepOptions::newton_points.
+void add_newton_option(CLI::App& command, int& points);
+
 void add_subspace_options(CLI::App& command, int& every, int& iterations, const std::string& every_help);
 // --face-points, --feature-tolerance and --class-tolerance of the polyhedron contacts.
 void add_contact_feature_flags(CLI::App& command, PolyhedronContactOptions& polyhedra);

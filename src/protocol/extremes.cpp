@@ -413,7 +413,7 @@ ExtremeRow run_extreme_case(const ExtremeCase& extreme, const SweepChoice& sweep
   const auto start = std::chrono::steady_clock::now();
   try {
     ExtremeSetup setup = extreme.build();
-    sweeps.apply_to(setup.options.nlgs);
+    sweeps.apply_to(setup.options);
     row.bodies = setup.packing.particles;
     run_and_measure(setup, row);
     row.finished = true;

@@ -102,10 +102,12 @@ struct SweepChoice {
   SweepMethod method = study_step_options().nlgs.method;
   int subspace_every = study_step_options().nlgs.subspace_every;
   int subspace_iterations = study_step_options().nlgs.subspace_iterations;
-  void apply_to(NlgsOptions& options) const {
-    options.method = method;
-    options.subspace_every = subspace_every;
-    options.subspace_iterations = subspace_iterations;
+  int newton_points = study_step_options().newton_points;
+  void apply_to(StepOptions& options) const {
+    options.nlgs.method = method;
+    options.nlgs.subspace_every = subspace_every;
+    options.nlgs.subspace_iterations = subspace_iterations;
+    options.newton_points = newton_points;
   }
 };
 

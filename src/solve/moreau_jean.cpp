@@ -1,5 +1,7 @@
 #include "solve/moreau_jean.hpp"
 
+#include "solve/newton.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -125,6 +127,9 @@ StepReport MoreauJean::step() {
                particle_reach_ + alert_distance);
   StepReport report = solve();
   nlgs_.scatter(rows_, scene_.state);
+  if (!report.converged && !rows_.empty() && rows_.size() <= std::size_t(options_.newton_points))
+    finish_by_newton(report);
+  natural_residual_ = report.natural_residual;
   report.projected_points = project_overlaps(report.projection_work);
   finish_step();
   report.detection_seconds = detection_seconds;
@@ -403,6 +408,28 @@ StepReport MoreauJean::solve() {
   report.natural_residual = solved.natural_residual;
   report.converged = solved.converged;
   return report;
+}
+
+// Newton from where the sweeps stopped, on the assembled problem (u = W r + q with
+// the rows' impulses r: contact_problem). Its answer replaces the sweeps' only where
+// it is more accurate; the bodies then take the impulses' difference, dv = M^-1 H dr.
+void MoreauJean::finish_by_newton(StepReport& report) {
+  const FrictionContactProblem problem = contact_problem();
+  Eigen::VectorXd impulses(3 * problem.contacts);
+  for (int k = 0; k < problem.contacts; ++k) impulses.segment<3>(3 * k) = rows_[std::size_t(k)].impulse;
+  const NewtonResult newton =
+      solve_by_newton(problem, NewtonOptions{options_.newton_tolerance, NewtonOptions{}.max_iterations}, impulses);
+  report.newton_iterations = newton.iterations;
+  if (!(newton.residual.relative_to_one_plus_q < report.natural_residual)) return;
+  for (int k = 0; k < problem.contacts; ++k) {
+    ContactRow& row = rows_[std::size_t(k)];
+    Vec3 solved = impulses.segment<3>(3 * k);
+    if (row.friction == 0) solved.tail<2>().setZero();  // frictionless rows carry their normal only
+    apply_impulse(row, solved - row.impulse);
+    row.impulse = solved;
+  }
+  report.natural_residual = newton.residual.relative_to_one_plus_q;
+  report.converged = newton.converged;
 }
 
 // The position projection (the idea of Acary's Moreau-Jean scheme with projection

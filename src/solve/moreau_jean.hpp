@@ -76,6 +76,14 @@ struct StepOptions {
   // positions at the end of the step; INFINITY: never.
   double overlap_allowance = 0.02;
   NlgsOptions nlgs;
+  // A step whose sweeps stop at the cap with at most this many contact points is
+  // finished by a semismooth Newton on its assembled problem (newton.hpp), to a
+  // natural-map residual of newton_tolerance; 0: never. Gauss-Seidel stagnates on
+  // some small problems (friction 10) where Newton from its impulses converges in a
+  // few iterations; each iteration factors a matrix of W's pattern, so the limit
+  // keeps it off large problems.
+  int newton_points = 0;
+  double newton_tolerance = 1e-8;
 };
 
 // What a stepper carries from one step to the next besides the scene: the clock
@@ -98,7 +106,8 @@ struct StepReport {
   // fclib's natural-map residual of the returned impulses over 1 + |q| (see
   // natural_map_residual): the accuracy of the step, whatever the sweep method
   double natural_residual = 0;
-  bool converged = false;
+  bool converged = false;     // the sweeps' test held, or the Newton finish reached its tolerance
+  int newton_iterations = 0;  // of the Newton finish (StepOptions::newton_points); 0: none ran
   int projected_points = 0;   // points whose predicted overlap exceeded the allowance (project_overlaps)
   // what the projection's move of the stress-driven walls did against their stress,
   // sigma dV (J): the volume it gave back, which E = kinetic + sigma V counts as a rise
@@ -152,7 +161,7 @@ class MoreauJean {
   //   residual = |e| / (1 + |q|),  q_i = free local velocity + b_i e_n,
   // where u_i is the local relative velocity the bodies have now. It equals
   // natural_map_residual(contact_problem(), impulses).relative_to_one_plus_q.
-  double natural_map_residual() const { return nlgs_.natural_map_residual(); }
+  double natural_map_residual() const { return natural_residual_; }
   // the row groups the last step's sweeps ran in (1: one, serial; Nlgs::gather)
   int solver_groups() const { return nlgs_.groups(); }
 
@@ -184,6 +193,7 @@ class MoreauJean {
     }
   }
   StepReport solve();
+  void finish_by_newton(StepReport& report);
   int project_overlaps(double& wall_work);
   int set_projection_targets();
   double allowance_between(int body_a, int body_b) const;
@@ -200,6 +210,7 @@ class MoreauJean {
 
   Scene& scene_;
   StepOptions options_;
+  double natural_residual_ = 0;  // of the last step's impulses (natural_map_residual)
   double time_ = 0;
   long steps_ = 0;
   NarrowPhaseTable narrow_phases_;

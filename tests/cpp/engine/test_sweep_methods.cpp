@@ -106,5 +106,56 @@ TEST(SweepMethods, NncgTakesNoSubspaceSteps) {
   EXPECT_NE(velocities_after(SweepMethod::gauss_seidel, 0), velocities_after(SweepMethod::gauss_seidel, 10));
 }
 
+// A warm-started step stopped at a cap of 20 sweeps and finished by Newton
+// (StepOptions::newton_points) ends at Newton's tolerance by the assembled problem's
+// own measure, with the bodies at the velocities a tight Gauss-Seidel solve of the
+// same step finds (unique on this box, above); with the finish off, the capped step
+// is far from them. (From a cold start Newton's line search may stall short of the
+// tolerance; the finish keeps the sweeps' answer then, and the step stays unconverged.)
+TEST(NewtonFinish, TakesACappedStepToTheTightVelocities) {
+  for (double friction : {0.0, 0.5}) {
+    BoxOfSpheres start = compressed_box(friction, 150);
+    StepOptions tight_options;
+    tight_options.nlgs.subspace_every = 0;
+    tight_options.nlgs.tolerance = 1e-12;
+    tight_options.nlgs.max_sweeps = 100000;
+    MoreauJean lead(start.scene, tight_options);
+    lead.step();
+    const StepperMemory memory = lead.memory();
+    const auto solved = [&](int max_sweeps, int newton_points, StepReport& report) {
+      Scene scene = start.scene;
+      StepOptions options = tight_options;
+      options.nlgs.max_sweeps = max_sweeps;
+      options.newton_points = newton_points;
+      options.newton_tolerance = 1e-11;
+      MoreauJean stepper(scene, options);
+      stepper.restore(memory);
+      report = stepper.step();
+      const double assembled =
+          natural_map_residual(stepper.contact_problem(), impulses_of(stepper)).relative_to_one_plus_q;
+      EXPECT_NEAR(report.natural_residual, assembled, 1e-6 * assembled + 1e-13) << friction;
+      return scene.state.velocity;
+    };
+    StepReport tight, capped, finished;
+    const std::vector<Vec3> reference = solved(100000, 0, tight);
+    const std::vector<Vec3> unfinished = solved(20, 0, capped);
+    const std::vector<Vec3> newton = solved(20, 1000, finished);
+    ASSERT_TRUE(tight.converged);
+    ASSERT_FALSE(capped.converged);
+    EXPECT_EQ(capped.newton_iterations, 0);
+    EXPECT_TRUE(finished.converged) << friction;
+    EXPECT_GT(finished.newton_iterations, 0);
+    EXPECT_LT(finished.natural_residual, 1e-11);
+    double fastest = 0, capped_error = 0, newton_error = 0;
+    for (const Vec3& v : reference) fastest = std::max(fastest, v.norm());
+    for (std::size_t body = 0; body < reference.size(); ++body) {
+      capped_error = std::max(capped_error, (unfinished[body] - reference[body]).norm());
+      newton_error = std::max(newton_error, (newton[body] - reference[body]).norm());
+    }
+    EXPECT_GT(capped_error, 1e-6 * fastest) << friction;
+    EXPECT_LT(newton_error, 1e-8 * fastest) << friction;
+  }
+}
+
 }  // namespace
 }  // namespace polyshear
