@@ -70,7 +70,8 @@ void add_newton_option(CLI::App& command, int& points) {
                   "finish a step whose sweeps stop at the cap by a semismooth Newton on its assembled problem "
                   "(Alart-Curnier, sparse LU) when it has at most this many contact points; 0: never. Gauss-Seidel "
                   "stagnates on some small problems (friction 10) that Newton from its impulses solves in a few "
-                  "iterations (docs/benchmarks.md)")
+                  "iterations; each iteration factors a sparse matrix, about a minute a step at 2000 points where "
+                  "it does not converge (a perfect FCC block), so keep it to small scenes (docs/benchmarks.md)")
       ->check(in_range(0, 100000000))
       ->capture_default_str();
 }

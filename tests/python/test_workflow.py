@@ -139,6 +139,22 @@ def test_the_subspace_steps_reach_every_stepping_command(tmp_path):
         assert all(flags in line for line in commands), commands
 
 
+def test_the_newton_finish_is_left_out_unless_asked_then_reaches_every_stepping_command(tmp_path):
+    overlay = tmp_path / "newton.yaml"
+    overlay.write_text("study: pytest-newton\nphysics: {newton_points: 500}\n")
+    stepping = (" compress -i ", " shear -i ", " extremes ")
+    for extra, asked in (([], False), ([str(overlay)], True)):
+        result = run_snakemake("-n", "-p", "--forceall", "--configfile", "config/smoke.yaml", *extra,
+                               "--config", "study=pytest-newton")
+        assert result.returncode == 0, result.stderr
+        commands = [line for line in result.stdout.splitlines() if any(name in line for name in stepping)]
+        assert any(" extremes " in line for line in commands) and len(commands) >= 5
+        if asked:
+            assert all("--newton-points 500" in line for line in commands), commands
+        else:
+            assert not any("--newton-points" in line for line in commands), commands
+
+
 def test_a_sample_runs_on_its_own_threads_else_the_studys(tmp_path):
     overlay = tmp_path / "threads.yaml"
     overlay.write_text("study: pytest-threads\nthreads: 2\nsamples:\n  S2: {threads: 1}\n")

@@ -133,8 +133,13 @@ def physics_flags(physics):
 
 
 def subspace_flags(physics):
-    """The subspace-step flags (nncg takes none, whatever they say)."""
-    return f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
+    """The subspace-step flags (nncg takes none, whatever they say), and the Newton finish
+    when it is on (off, the flag is left out, so that the commands of studies run before it
+    existed do not change and Snakemake does not rerun them)."""
+    flags = f" --subspace-every {physics['subspace_every']} --subspace-iterations {physics['subspace_iterations']}"
+    if physics["newton_points"] > 0:
+        flags += f" --newton-points {physics['newton_points']}"
+    return flags
 
 
 def deposit_shapes(wildcards):

@@ -310,6 +310,18 @@ properties:
         maximum: 100000
         default: 10
         description: conjugate-gradient products of each subspace solve (subspace_every)
+      newton_points:
+        type: integer
+        minimum: 0
+        maximum: 100000000
+        default: 0
+        description: >-
+          a step whose sweeps stop at the cap with at most this many contact points is finished by a
+          semismooth Newton on its assembled problem (a sparse LU per iteration); 0: never, the default.
+          On the extremes table's friction-10 scene (64 spheres) 2000 left 3.8 % of the steps unconverged
+          against 41 %, for 6x the wall time; on a 319-sphere FCC block it did not help and cost about a
+          minute a step; the default study's steps (7000-15000 points) are above any useful limit
+          (docs/benchmarks.md, "A Newton finish")
       gravity:
         type: number
         minimum: 0
