@@ -95,14 +95,14 @@ Eigen::VectorXd scales(const FrictionContactProblem& problem) {
 // the matrix cannot be factored.
 Eigen::VectorXd damped_direction(const Eigen::SparseMatrix<double>& jacobian, const Eigen::VectorXd& value,
                                  double lambda) {
-  Eigen::SparseMatrix<double> matrix = jacobian;
-  if (lambda > 0) {
-    Eigen::SparseMatrix<double> identity(matrix.rows(), matrix.cols());
-    identity.setIdentity();
-    matrix += lambda * identity;
-  }
   Eigen::SparseLU<Eigen::SparseMatrix<double>> factors;
-  factors.compute(matrix);
+  if (lambda > 0) {
+    Eigen::SparseMatrix<double> identity(jacobian.rows(), jacobian.cols());
+    identity.setIdentity();
+    factors.compute(jacobian + lambda * identity);
+  } else {
+    factors.compute(jacobian);  // the undamped step, the usual one: no copy of J
+  }
   if (factors.info() != Eigen::Success) return {};
   Eigen::VectorXd direction = factors.solve(-value);
   if (factors.info() != Eigen::Success || !direction.allFinite()) return {};
