@@ -78,6 +78,8 @@ class SweepChange {
     impulse_sum_ += delassus_nn * impulse * impulse;
     ++count_;
   }
+  // a row whose impulse is 0 before and after: what add_products(0, 0, ...) adds
+  void add_unchanged() { ++count_; }
   // the sums of `other` (rows swept apart) added to these
   void absorb(const SweepChange& other) {
     change_sum_ += other.change_sum_;

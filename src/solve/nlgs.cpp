@@ -15,6 +15,8 @@ using Clock = std::chrono::steady_clock;
 // region's start and barriers would cost more than the rows.
 constexpr std::size_t parallel_rows = 256;
 constexpr int most_slabs = 64;
+// how many rows ahead a sweep fetches a coupled row's block (prefetch_block)
+constexpr std::size_t block_lookahead = 3;
 // slab_of values of the bodies no slab holds
 constexpr int unmoved = -1;      // impulses do not move it: rows on it go with the other body
 constexpr int moving_wall = -2;  // a plane impulses move: rows on it are swept alone
@@ -328,6 +330,16 @@ SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions
   return change;
 }
 
+// A coupled row's solve reads its cold block (W^-1 and the scaling, three cache lines
+// apart from the row); asked for a few rows ahead, it has arrived when the row comes
+// (on 2 000 polyhedra the sweep waited on it). A decoupled row never reads its block.
+void Nlgs::prefetch_block(std::size_t k) const {
+  if (rows_[k].decoupled) return;
+  const char* block = reinterpret_cast<const char*>(&blocks_[k]);
+  for (std::size_t offset = 0; offset < sizeof(LocalBlock); offset += 64) __builtin_prefetch(block + offset);
+  __builtin_prefetch(block + sizeof(LocalBlock) - 1);
+}
+
 // One Gauss-Seidel pass over a group: each row solved exactly with the others
 // frozen, from the velocity the bodies have now minus its own impulse's part,
 //   U = F^T (v_b + w_b x l_b - v_a - w_a x l_a) - W r + b e_n,
@@ -339,6 +351,7 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
   const auto last = static_cast<std::size_t>(group_start_[std::size_t(group) + 1]);
   for (std::size_t k = first; k < last; ++k) {
     SweepRow& row = rows_[k];
+    if (k + block_lookahead < last) prefetch_block(k + block_lookahead);
     if (conjugate.pending) {
       if (conjugate.restart) {
         direction_[k].setZero();
@@ -366,6 +379,15 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
     } else {
       // W r and W dr serve the local velocity and the stopping test's sums alike
       const Vec3 velocity = row.frame.transpose() * (point_b - point_a);
+      // most rows of a dense packing are points apart that stay apart: no impulse
+      // before or after, nothing to apply or add but the count (and +0 for a -0,
+      // as the local solve writes)
+      if (row.impulse.isZero(0) && velocity[0] + row.bias >= 0) {
+        row.impulse.setZero();
+        change.add_unchanged();
+        if (conjugate.active) sweep_change_[k].setZero();
+        continue;
+      }
       const Vec3 w_impulse = delassus * row.impulse;
       Vec3 local_velocity = velocity - w_impulse;
       local_velocity[0] += row.bias;

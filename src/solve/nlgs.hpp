@@ -105,6 +105,7 @@ class Nlgs {
   void order_groups(int groups);
   SweepChange sweep(const ConjugateStep& conjugate, const LocalSolverOptions& local);
   SweepChange sweep_group(int group, const ConjugateStep& conjugate, const LocalSolverOptions& local);
+  void prefetch_block(std::size_t k) const;
   void conjugate_bodies(const ConjugateStep& conjugate);
   template <class GroupWork>
   void for_groups_by_phase(const GroupWork& work);  // work(group) on the groups that move bodies
