@@ -170,10 +170,10 @@ int solve_coulomb_contact(const LocalBlock& block, const Vec3& free_velocity, do
     return 0;
   }
   const Vec3 warm = impulse;
-  const Vec3 projected_sticking = project_on_cone(sticking, friction);
   for (double factor : {1.0, 0.1, 10.0})
-    for (const Vec3& start : {warm, projected_sticking}) {
-      impulse = start;
+    for (bool from_warm : {true, false}) {
+      // the second start is formed only when the warm one failed: most slide from it
+      impulse = from_warm ? warm : project_on_cone(sticking, friction);
       int iterations = 0;
       const LocalScaling scaled{factor * scaling.rho_n, factor * scaling.rho_t};
       if (alart_curnier_newton(delassus, free_velocity, friction, scaled, options, impulse, iterations))
