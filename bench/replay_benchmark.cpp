@@ -30,6 +30,7 @@
 //   gs | nncg             Gauss-Seidel sweeps, or NNCG (convergence.hpp)
 //   :tol=T  :cap=N        the stopping test's tolerance and sweep cap (default: the recorded run's)
 //   :sm=K  :cg=M          a subspace step of M conjugate-gradient products every K sweeps (nlgs.cpp)
+//   :ltol=T               the local solve's tolerance (coulomb_local.hpp; default 1e-12)
 //   :cold                 every point starts from r = 0 instead of the warm start (what the start is worth)
 // e.g. --variant gs --variant nncg --variant nncg:tol=1e-5:cap=5000
 #include <omp.h>
@@ -88,6 +89,8 @@ Variant parse_variant(const std::string& spec, const NlgsOptions& recorded) {
       variant.nlgs.subspace_every = std::stoi(value);
     else if (key == "cg" && !value.empty())
       variant.nlgs.subspace_iterations = std::stoi(value);
+    else if (key == "ltol" && !value.empty())
+      variant.nlgs.local.tolerance = std::stod(value);
     else if (key == "cold" && value.empty())
       variant.cold = true;
     else
