@@ -330,8 +330,8 @@ SweepChange Nlgs::sweep(const ConjugateStep& conjugate, const LocalSolverOptions
   return change;
 }
 
-// A coupled row's solve reads its cold block (W^-1 and the scaling, three cache lines
-// apart from the row); asked for a few rows ahead, it has arrived when the row comes
+// A coupled row's solve reads its cold block (W^-1 and the scaling: 168 bytes, up to
+// four cache lines, apart from the row); asked for a few rows ahead, it has arrived when the row comes
 // (on 2 000 polyhedra the sweep waited on it). A decoupled row never reads its block.
 void Nlgs::prefetch_block(std::size_t k) const {
   if (rows_[k].decoupled) return;
@@ -363,7 +363,8 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
     }
     const Vec3 point_a = point_velocity(row.body_a, row.lever_a);
     const Vec3 point_b = point_velocity(row.body_b, row.lever_b);
-    const double velocity_scale_squared = point_a.squaredNorm() + point_b.squaredNorm();
+    // the stopping test's rounding scale, formed only for rows that reach the test's sums
+    const auto velocity_scale_squared = [&] { return point_a.squaredNorm() + point_b.squaredNorm(); };
     const Mat3& delassus = row.delassus;
     if (row.friction == 0) {
       // the normal unknown only: neither tangential velocity nor tangential impulse is formed
@@ -373,7 +374,7 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
           solve_normal_contact(delassus(0, 0), normal_velocity - delassus(0, 0) * row.impulse[0] + row.bias);
       const double difference = normal - row.impulse[0];
       if (difference != 0) apply(row, difference * normal_axis);
-      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared);
+      change.add_normal(difference, normal, delassus(0, 0), velocity_scale_squared());
       row.impulse[0] = normal;
       if (conjugate.active) sweep_change_[k] = Vec3(difference, 0, 0);
     } else {
@@ -400,7 +401,7 @@ SweepChange Nlgs::sweep_group(int group, const ConjugateStep& conjugate, const L
       if (!difference.isZero(0)) apply(row, row.frame * difference);
       const Vec3 w_difference = delassus * difference;
       change.add_products(difference.dot(w_difference), impulse.dot(w_impulse + w_difference), delassus(0, 0),
-                          velocity_scale_squared);
+                          velocity_scale_squared());
       row.impulse = impulse;
       if (conjugate.active) sweep_change_[k] = difference;
     }
